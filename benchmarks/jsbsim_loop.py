@@ -66,6 +66,10 @@ class _TimedLaw:
         finally:
             self.elapsed_s += time.perf_counter() - t
 
+    # the runner reads these every period: plain properties, not the slow __getattr__ path
+    G = property(lambda self: self._law.G)
+    phase = property(lambda self: self._law.phase)
+
     def __getattr__(self, name):
         return getattr(self._law, name)
 
@@ -77,7 +81,7 @@ class _RunTimedPlant(JSBSimPlant):
 
     def advance(self, cmd_rad, n_steps: int) -> None:
         c0, c1, c2 = self._cmd_nodes
-        d0, d1, d2 = cmd_rad.tolist()
+        d0, d1, d2 = (float(c) for c in cmd_rad)
         c0.set_double_value(d0)
         c1.set_double_value(d1)
         c2.set_double_value(d2)

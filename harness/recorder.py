@@ -6,7 +6,7 @@ reference, the feedback gain in use and the accommodation phase, plus any plant-
 
 from __future__ import annotations
 
-import math
+import array
 
 import numpy as np
 
@@ -30,14 +30,16 @@ GAIN_COLUMNS = tuple(
     f"G_{i}_{s.split('_')[0]}" for i in _INPUTS for s in STATE_COLUMNS
 )  # G_de_U ... G_dr_phi: the gain's units are rad per the state's unit
 PHASES = ("nominal", "accommodating", "accommodated", "failed")
-_PHASE_CODE = {name: i for i, name in enumerate(PHASES)}
+_PHASE_CODE = {name: float(i) for i, name in enumerate(PHASES)}
+_FIELDS = ("t_s", "x", "surf_rad", "extra", "cmd_rad", "z", "G", "phase")
 
 
 class Recorder:
     """Store of the run's samples, one row per control sample.
 
-    ``append`` keeps each sample as plain Python floats (the cheapest copy, so later changes
-    to a plant's or a law's arrays cannot alter the record); the arrays ``t_s``, ``x``,
+    ``append`` copies each sample's numbers into one growing buffer of doubles (the copy means
+    later changes to a plant's or a law's arrays cannot alter the record, and the buffer holds no
+    per-sample Python objects for the garbage collector to walk); the arrays ``t_s``, ``x``,
     ``cmd_rad``, ``surf_rad``, ``z``, ``G``, ``phase`` and ``extra`` are built on first access.
 
     Parameters
@@ -45,58 +47,84 @@ class Recorder:
     capacity : int
         Maximum number of samples (control steps + 1).
     extra_names : tuple of str
-        Names (with units) of the plant's extra outputs.
+        Names (with units) of the plant's extra outputs, in the order ``append`` receives them.
+    surf_trim_rad : array_like, shape (3,), optional
+        The plant's trim deflections: ``append`` takes absolute surface positions and ``surf_rad``
+        reports them from trim (subtracted once, when the arrays are built).
     """
 
-    def __init__(self, capacity: int, extra_names: tuple[str, ...] = ()) -> None:
+    def __init__(
+        self, capacity: int, extra_names: tuple[str, ...] = (), surf_trim_rad=None
+    ) -> None:
         self.capacity = capacity
         self.extra_names = tuple(extra_names)
-        self._rows: list[tuple] = []
+        self._surf_trim = None if surf_trim_rad is None else np.array(surf_trim_rad, dtype=float)
+        # row layout: t, the plant's sample (x, surf, extras), cmd, z, G, phase
+        widths = (1, 8, 3, len(self.extra_names), 3, 4, 24, 1)
+        self._slices = {}
+        at = 0
+        for name, w in zip(_FIELDS, widths, strict=True):
+            self._slices[name] = slice(at, at + w)
+            at += w
+        self._width = at
+        self._buf = array.array("d")
         self._arrays: dict[str, np.ndarray] | None = None
-        self._zero_G = [0.0] * 24
+        self._zero_G = bytes(24 * 8)
 
     @property
     def n(self) -> int:
         """Samples taken."""
-        return len(self._rows)
+        return len(self._buf) // self._width
 
-    def append(self, t_s, x, cmd_rad, surf_rad, z, G, phase: str, extras: dict[str, float]) -> None:
-        """Store one sample; ``G`` is the feedback gain in use (None before the first solve)."""
-        if len(self._rows) >= self.capacity:
+    def append(self, t_s: float, plant_values, cmd_rad, z, G, phase: str) -> None:
+        """Store one sample.
+
+        Parameters
+        ----------
+        t_s : float
+            Sample time, s.
+        plant_values : sequence of float
+            The plant's sample: 8 stability-axis states, 3 absolute surface positions (rad),
+            then the extras in the order of ``extra_names`` (see :meth:`Plant.sample`).
+        cmd_rad, z : ndarray
+            The command (3,) and the reference (4,).
+        G : ndarray or None
+            The feedback gain in use (3, 8); None before the first solve.
+        phase : str
+            The accommodation phase (one of ``PHASES``).
+        """
+        buf = self._buf
+        end = len(buf) + self._width
+        if end > self.capacity * self._width:
             raise IndexError("recorder is full")
-        if self.extra_names and tuple(extras) != self.extra_names:
-            extra = [extras.get(name, math.nan) for name in self.extra_names]
-        else:
-            extra = list(extras.values())
-        self._rows.append(
-            (
-                t_s,
-                x.tolist(),
-                cmd_rad.tolist(),
-                surf_rad.tolist(),
-                z.tolist(),
-                self._zero_G if G is None else G.ravel().tolist(),
-                _PHASE_CODE[phase],
-                extra,
-            )
-        )
+        buf.append(t_s)
+        buf.extend(plant_values)
+        buf.frombytes(np.asarray(cmd_rad, dtype=np.float64).tobytes())
+        buf.frombytes(np.asarray(z, dtype=np.float64).tobytes())
+        buf.frombytes(self._zero_G if G is None else np.asarray(G, dtype=np.float64).tobytes())
+        buf.append(_PHASE_CODE[phase])
+        if len(buf) != end:  # a wrong-length signal would shift every later row
+            del buf[end - self._width :]
+            raise ValueError("sample has the wrong number of values for the recorder's layout")
         self._arrays = None
 
     def _array(self, name: str) -> np.ndarray:
         if self._arrays is None:
-            rows = self._rows
-            n = len(rows)
-            cols = list(zip(*rows, strict=True)) if rows else [()] * 8
-            self._arrays = {
-                "t_s": np.array(cols[0], dtype=float).reshape(n),
-                "x": np.array(cols[1], dtype=float).reshape(n, 8),
-                "cmd_rad": np.array(cols[2], dtype=float).reshape(n, 3),
-                "surf_rad": np.array(cols[3], dtype=float).reshape(n, 3),
-                "z": np.array(cols[4], dtype=float).reshape(n, 4),
-                "G": np.array(cols[5], dtype=float).reshape(n, 3, 8),
-                "phase": np.array(cols[6], dtype=np.int8).reshape(n),
-                "extra": np.array(cols[7], dtype=float).reshape(n, len(self.extra_names)),
-            }
+            n = self.n
+            rows = np.frombuffer(self._buf, dtype=np.float64).reshape(n, self._width).copy()
+            shapes = {"x": (8,), "cmd_rad": (3,), "surf_rad": (3,), "z": (4,), "G": (3, 8)}
+            shapes["extra"] = (len(self.extra_names),)
+            self._arrays = {}
+            for key, sl in self._slices.items():
+                col = rows[:, sl]
+                if key in ("t_s", "phase"):
+                    col = col[:, 0]
+                else:
+                    col = col.reshape((n, *shapes[key]))
+                self._arrays[key] = np.ascontiguousarray(col)
+            self._arrays["phase"] = self._arrays["phase"].astype(np.int8)
+            if self._surf_trim is not None:
+                self._arrays["surf_rad"] -= self._surf_trim
         return self._arrays[name]
 
     t_s = property(lambda self: self._array("t_s"), doc="Sample times, s.")

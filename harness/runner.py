@@ -210,13 +210,14 @@ class Envelope:
         self._lo = (self.x_trim - self.bounds).tolist()
         self._hi = (self.x_trim + self.bounds).tolist()
 
-    def violation(self, x: np.ndarray) -> str:
-        """'' if ``x`` is inside (NaN never is), else one line naming the state and value."""
-        for xi, lo, hi in zip(x.tolist(), self._lo, self._hi, strict=True):
+    def violation(self, x) -> str:
+        """'' if ``x`` (8 floats) is inside (NaN never is), else one line naming the state."""
+        for xi, lo, hi in zip(x, self._lo, self._hi, strict=True):
             if not lo <= xi <= hi:
                 break
         else:
             return ""
+        x = np.asarray(x, dtype=float)
         if not np.all(np.isfinite(x)):
             bad = [n for n, v in zip(dc8.STATE_NAMES, x, strict=True) if not np.isfinite(v)]
             return f"non-finite state ({', '.join(bad)})"
@@ -296,7 +297,11 @@ def run_scenario(
         # commands and surfaces are perturbations from the plant's own trim deflections
         u_trim = np.asarray(plant.trim_u_rad, dtype=float)
         plant.initialize(initial_state(sc, x_trim), u_trim, actuators)
-        rec = Recorder(n_ctrl + 1, extra_names=tuple(plant.extra_outputs()))
+        # the perturbation models trim at zero deflection: no offset to add or remove
+        offset = bool(np.any(u_trim))
+        rec = Recorder(
+            n_ctrl + 1, extra_names=plant.extra_names, surf_trim_rad=u_trim if offset else None
+        )
         bar = tqdm(
             total=n_ctrl,
             desc=sc.name,
@@ -308,34 +313,36 @@ def run_scenario(
         t0 = time.perf_counter()
         u = np.zeros(3)
         G = None  # no gain until the first solve
-
-        offset = bool(np.any(u_trim))  # the perturbation models trim at zero deflection
-
-        def sample(t: float, x: np.ndarray, z: np.ndarray) -> None:
-            rec.append(t, x, u, surf - u_trim if offset else surf, z, G, law.phase, extras)
+        u_trim_l = u_trim.tolist()
+        append, violation_of, control = rec.append, envelope.violation, law.control
+        sample, advance = plant.sample, plant.advance
+        # the fault check costs one comparison per period: the next fault's time, shifted so
+        # that a fault in this period's last plant step already counts
+        next_fault_s = faults[0].time_s - (n_sub - 1) * dt - 1e-9 if faults else math.inf
 
         for k in range(n_ctrl + 1):
             t = k * period
-            x, surf, extras = plant.sample()
-            violation = envelope.violation(x)
+            v = sample()  # x (8), surfaces (3), extras: plain floats
+            z = z_of_t(t)
+            violation = violation_of(v[:8])
             if violation:
-                sample(t, x, z_of_t(t))
+                append(t, v, u, z, G, law.phase)
                 status, reason = "diverged", f"t = {t:.3f} s: {violation}"
                 break
-            z = z_of_t(t)
-            if k < n_ctrl:
-                u = np.asarray(law.control(t, x, z), dtype=float)
-                G = getattr(law, "G", None)  # an open-loop input has no gain
-                if not math.isfinite(float(u @ u)):  # NaN or inf in any command
-                    sample(t, x, z)
-                    status, reason = "diverged", f"t = {t:.3f} s: non-finite control command"
-                    break
-            sample(t, x, z)
             if k == n_ctrl:
+                append(t, v, u, z, G, law.phase)
                 break
-            cmd = u + u_trim if offset else u
-            if not faults or faults[0].time_s > t + (n_sub - 1) * dt + 1e-9:
-                plant.advance(cmd, n_sub)  # no fault falls in this period: one call
+            x = np.array(v[:8])
+            u = np.asarray(control(t, x, z), dtype=float)
+            G = getattr(law, "G", None)  # an open-loop input has no gain
+            append(t, v, u, z, G, law.phase)
+            ul = u.tolist()
+            if not math.isfinite(sum(ul)):  # NaN or inf in any command
+                status, reason = "diverged", f"t = {t:.3f} s: non-finite control command"
+                break
+            cmd = [a + b for a, b in zip(ul, u_trim_l, strict=True)] if offset else ul
+            if t < next_fault_s:
+                advance(cmd, n_sub)  # no fault falls in this period: one call
                 bar.update(1)
                 continue
             for j in range(n_sub):
@@ -364,6 +371,7 @@ def run_scenario(
                         }
                     )
                 plant.step(cmd)
+            next_fault_s = faults[0].time_s - (n_sub - 1) * dt - 1e-9 if faults else math.inf
             bar.update(1)
         bar.close()
         wall = time.perf_counter() - t0

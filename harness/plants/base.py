@@ -69,9 +69,17 @@ class Plant(ABC):
     def surfaces_rad(self) -> np.ndarray:
         """Actual surface positions (3,) [δE, δA, δR], rad (after actuators and faults)."""
 
-    def sample(self) -> tuple[np.ndarray, np.ndarray, dict[str, float]]:
-        """State, surface positions and extra outputs in one call (what the runner records)."""
-        return self.x, self.surfaces_rad, self.extra_outputs()
+    def sample(self) -> list[float]:
+        """State, surface positions and extra outputs in one call (what the runner records).
+
+        Returns
+        -------
+        list of float
+            The 8 stability-axis states, the 3 surface positions (absolute, rad) and the extras
+            in the order of :attr:`extra_names`, as plain floats (one flat list is the cheapest
+            thing to hand over once per control period).
+        """
+        return self.x.tolist() + self.surfaces_rad.tolist() + list(self.extra_outputs().values())
 
     @property
     def trim_u_rad(self) -> np.ndarray:
@@ -85,6 +93,11 @@ class Plant(ABC):
     def extra_outputs(self) -> dict[str, float]:
         """Plant-specific signals for the recorder, names with units (e.g. ``h_ft``)."""
         return {}
+
+    @property
+    def extra_names(self) -> tuple[str, ...]:
+        """Names of the extras :meth:`sample` returns, in its order."""
+        return tuple(self.extra_outputs())
 
     def close(self) -> None:  # noqa: B027 - optional hook
         """Release resources (a JSBSim instance)."""

@@ -161,24 +161,27 @@ def body_to_stability(x_body: np.ndarray, alpha0_rad: float) -> np.ndarray:
     ndarray, shape (8,)
         U, V, W, P, Q, R, θ, φ in stability axes.
     """
-    c, s = _alpha_rotation(alpha0_rad)
-    vals = x_body.tolist() if isinstance(x_body, np.ndarray) else [float(a) for a in x_body]
+    vals = x_body.tolist() if isinstance(x_body, np.ndarray) else list(x_body)
+    return np.array(_body_to_stability_values(vals, *_alpha_rotation(alpha0_rad)))
+
+
+def _body_to_stability_values(vals: list[float], c: float, s: float) -> list[float]:
+    """The conversion of :func:`body_to_stability` on plain floats (c, s = cos α0, sin α0)."""
     u, v, w, p, q, r, th, ph = vals
     # gravity direction (local vertical) in body axes, then in stability axes
-    gx, gy, gz = -math.sin(th), math.sin(ph) * math.cos(th), math.cos(ph) * math.cos(th)
+    cth = math.cos(th)
+    gx, gy, gz = -math.sin(th), math.sin(ph) * cth, math.cos(ph) * cth
     sx, sz = c * gx + s * gz, -s * gx + c * gz
-    return np.array(
-        [
-            c * u + s * w,
-            v,
-            -s * u + c * w,
-            c * p + s * r,
-            q,
-            -s * p + c * r,
-            -math.asin(max(-1.0, min(1.0, sx))),
-            math.atan2(gy, sz),
-        ]
-    )
+    return [
+        c * u + s * w,
+        v,
+        -s * u + c * w,
+        c * p + s * r,
+        q,
+        -s * p + c * r,
+        -math.asin(max(-1.0, min(1.0, sx))),
+        math.atan2(gy, sz),
+    ]
 
 
 def stability_to_body(x_stab: np.ndarray, alpha0_rad: float) -> np.ndarray:
@@ -318,6 +321,7 @@ class JSBSimPlant(Plant):
         self.fdm["propulsion/fuel_freeze"] = 1.0 if fuel_freeze else 0.0
         self.trim = self._trim(aircraft, trim_speed)
         self._alpha0 = self.trim.alpha0_rad
+        self._cs_alpha0 = _alpha_rotation(self._alpha0)
         self._initialized = False
 
     # -- construction helpers -------------------------------------------------------------------
@@ -533,14 +537,16 @@ class JSBSimPlant(Plant):
         """Current effectiveness η of each surface."""
         return np.array([self._node[f"fcs/{s}/eta"].get_double_value() for s in SURFACES])
 
-    def sample(self) -> tuple[np.ndarray, np.ndarray, dict[str, float]]:
+    def sample(self) -> list[float]:
         """State, surfaces and extras from one pass over the cached nodes (see :class:`Plant`)."""
         v = [n.get_double_value() for n in self._sample_nodes]
-        return (
-            body_to_stability(v[:8], self._alpha0),
-            np.array(v[8:11]),
-            dict(zip(_EXTRA_PROPS, v[11:], strict=True)),
-        )
+        v[:8] = _body_to_stability_values(v[:8], *self._cs_alpha0)
+        return v
+
+    @property
+    def extra_names(self) -> tuple[str, ...]:
+        """Names of :meth:`sample`'s extras (those of :meth:`extra_outputs`)."""
+        return tuple(_EXTRA_PROPS)
 
     def extra_outputs(self) -> dict[str, float]:
         """Altitude, body α, β, Mach and q̄ (names with units)."""
