@@ -56,10 +56,11 @@ def summary_lines(metrics: dict, out_dir: Path, wall_s: float) -> list[str]:
                 f"  fault at {a['t_fault_s']:.2f} s, diagnosis {a['t_diagnosis_s']}, "
                 f"first iterate {a['t_i0_s']}, t_fc {a['t_fc_s']}, iterates {a['iterations']}"
             )
-    lines.append(
-        f"  wrote {out_dir}/ (timeseries.csv, metrics.json, events.json, figure.png)"
-        f" in {wall_s:.1f} s"
-    )
+    from harness.outputs import OUTPUT_FILES
+
+    # write_run removes stale files, so what exists is what this run wrote
+    written = ", ".join(n for n in OUTPUT_FILES if (Path(out_dir) / n).exists())
+    lines.append(f"  wrote {out_dir}/ ({written}) in {wall_s:.1f} s")
     return lines
 
 
