@@ -99,9 +99,12 @@ class Recorder:
             raise IndexError("recorder is full")
         buf.append(t_s)
         buf.extend(plant_values)
-        buf.frombytes(np.asarray(cmd_rad, dtype=np.float64).tobytes())
-        buf.frombytes(np.asarray(z, dtype=np.float64).tobytes())
-        buf.frombytes(self._zero_G if G is None else np.asarray(G, dtype=np.float64).tobytes())
+        f64 = np.float64
+        buf.frombytes(
+            np.asarray(cmd_rad, dtype=f64).tobytes()
+            + np.asarray(z, dtype=f64).tobytes()
+            + (self._zero_G if G is None else np.asarray(G, dtype=f64).tobytes())
+        )
         buf.append(_PHASE_CODE[phase])
         if len(buf) != end:  # a wrong-length signal would shift every later row
             del buf[end - self._width :]

@@ -81,6 +81,7 @@ _EXTRA_PROPS = {
     "mach": "velocities/mach",
     "qbar_psf": "aero/qbar-psf",
 }
+_READ = jsbsim.FGPropertyNode.get_double_value  # mapped over cached nodes: no per-node lookup
 _FAULT_MODE = {"none": 0.0, "stuck": 1.0, "floating": 2.0, "hardover": 3.0}
 _HUGE_RATE_RADPS = 1.0e9
 
@@ -539,7 +540,7 @@ class JSBSimPlant(Plant):
 
     def sample(self) -> list[float]:
         """State, surfaces and extras from one pass over the cached nodes (see :class:`Plant`)."""
-        v = [n.get_double_value() for n in self._sample_nodes]
+        v = list(map(_READ, self._sample_nodes))
         v[:8] = _body_to_stability_values(v[:8], *self._cs_alpha0)
         return v
 
