@@ -6,7 +6,7 @@ reference, the feedback gain in use and the accommodation phase, plus any plant-
 
 from __future__ import annotations
 
-import array
+import struct
 
 import numpy as np
 
@@ -31,15 +31,17 @@ GAIN_COLUMNS = tuple(
 )  # G_de_U ... G_dr_phi: the gain's units are rad per the state's unit
 PHASES = ("nominal", "accommodating", "accommodated", "failed")
 _PHASE_CODE = {name: float(i) for i, name in enumerate(PHASES)}
+_PHASE = struct.Struct("=d")  # native order, as ndarray.tobytes writes
 _FIELDS = ("t_s", "x", "surf_rad", "extra", "cmd_rad", "z", "G", "phase")
 
 
 class Recorder:
     """Store of the run's samples, one row per control sample.
 
-    ``append`` copies each sample's numbers into one growing buffer of doubles (the copy means
-    later changes to a plant's or a law's arrays cannot alter the record, and the buffer holds no
-    per-sample Python objects for the garbage collector to walk); the arrays ``t_s``, ``x``,
+    ``append`` copies each sample's numbers into one buffer of doubles allocated up front (the
+    copy means later changes to a plant's or a law's arrays cannot alter the record; the buffer
+    holds no per-sample Python objects for the garbage collector to walk and never grows); the
+    arrays ``t_s``, ``x``,
     ``cmd_rad``, ``surf_rad``, ``z``, ``G``, ``phase`` and ``extra`` are built on first access.
 
     Parameters
@@ -67,14 +69,20 @@ class Recorder:
             self._slices[name] = slice(at, at + w)
             at += w
         self._width = at
-        self._buf = array.array("d")
+        self._n = 0
+        self._buf = bytearray(8 * at * max(capacity, 0))
+        self._view = memoryview(self._buf)
+        # t and the plant's sample are plain floats: one struct packs them
+        self._head = struct.Struct(f"={1 + 11 + len(self.extra_names)}d")
+        self._tail_at = 8 * self._slices["cmd_rad"].start  # cmd, z, G, phase: array bytes
+        self._tail_len = 8 * (3 + 4 + 24)
         self._arrays: dict[str, np.ndarray] | None = None
         self._zero_G = bytes(24 * 8)
 
     @property
     def n(self) -> int:
         """Samples taken."""
-        return len(self._buf) // self._width
+        return self._n
 
     def append(self, t_s: float, plant_values, cmd_rad, z, G, phase: str) -> None:
         """Store one sample.
@@ -92,29 +100,42 @@ class Recorder:
             The feedback gain in use (3, 8); None before the first solve.
         phase : str
             The accommodation phase (one of ``PHASES``).
+
+        Raises
+        ------
+        IndexError
+            If the recorder is full.
+        ValueError
+            If a signal has the wrong number of values (nothing is stored).
         """
-        buf = self._buf
-        end = len(buf) + self._width
-        if end > self.capacity * self._width:
+        if self._n >= self.capacity:
             raise IndexError("recorder is full")
-        buf.append(t_s)
-        buf.extend(plant_values)
+        off = self._n * self._width * 8
         f64 = np.float64
-        buf.frombytes(
+        tail = (
             np.asarray(cmd_rad, dtype=f64).tobytes()
             + np.asarray(z, dtype=f64).tobytes()
             + (self._zero_G if G is None else np.asarray(G, dtype=f64).tobytes())
         )
-        buf.append(_PHASE_CODE[phase])
-        if len(buf) != end:  # a wrong-length signal would shift every later row
-            del buf[end - self._width :]
+        if len(tail) != self._tail_len:
             raise ValueError("sample has the wrong number of values for the recorder's layout")
+        try:
+            self._head.pack_into(self._buf, off, t_s, *plant_values)
+        except struct.error as err:
+            raise ValueError(
+                f"sample has the wrong number of values for the recorder's layout ({err})"
+            ) from None
+        at = off + self._tail_at
+        self._view[at : at + self._tail_len] = tail
+        _PHASE.pack_into(self._buf, at + self._tail_len, _PHASE_CODE[phase])
+        self._n += 1
         self._arrays = None
 
     def _array(self, name: str) -> np.ndarray:
         if self._arrays is None:
             n = self.n
-            rows = np.frombuffer(self._buf, dtype=np.float64).reshape(n, self._width).copy()
+            rows = np.frombuffer(self._buf, dtype=np.float64, count=n * self._width)
+            rows = rows.reshape(n, self._width).copy()
             shapes = {"x": (8,), "cmd_rad": (3,), "surf_rad": (3,), "z": (4,), "G": (3, 8)}
             shapes["extra"] = (len(self.extra_names),)
             self._arrays = {}
