@@ -32,7 +32,7 @@ Micro part, all on the same trimmed DC-8 and the same number of 1/120 s steps:
   reads it once per control period, so this is an upper bound);
 - property access: one read through ``fdm["name"]`` against a cached ``FGPropertyNode``.
 
-Usage: ``python benchmarks/jsbsim_loop.py [--scenario FILE] [--steps N] [--json]``.
+Usage: ``python benchmarks/jsbsim_loop.py [--scenario FILE] [--backend B] [--steps N] [--json]``.
 """
 
 from __future__ import annotations
@@ -49,7 +49,7 @@ import numpy as np
 from aircraft import dc8
 from harness.plants.jsbsim import PLANT_DT_S, JSBSimPlant
 from harness.runner import _absolute, build_law, diagnosis_for, reference_signal, run_scenario
-from harness.scenario import load_scenario, with_plant
+from harness.scenario import load_scenario, parse_scenario, with_plant
 from harness.specs import SURFACES, ActuatorSpec
 
 ACT = (ActuatorSpec(0.35, 0.5),) * 3
@@ -115,8 +115,13 @@ class _RunTimedPlant(JSBSimPlant):
 class _Case:
     """One scenario on JSBSim and the ways of flying it that the benchmark compares."""
 
-    def __init__(self, path: Path) -> None:
-        self.sc = with_plant(load_scenario(path), "jsbsim")
+    def __init__(self, path: Path, backend: str | None = None) -> None:
+        sc = with_plant(load_scenario(path), "jsbsim")
+        if backend is not None:
+            raw = sc.model_dump(exclude={"base_dir"})
+            raw["controller"]["backend"] = backend
+            sc = parse_scenario(raw, base_dir=sc.base_dir)
+        self.sc = sc
         ac = dc8.cruise(self.sc.aircraft_path())
         self.model = ac.sdc_model(self.sc.model.sdc_variant)
         self.x_trim = np.asarray(ac.trim_state, dtype=float)
@@ -203,7 +208,7 @@ class _Case:
         return time.perf_counter() - t0
 
 
-def measure_scenario(path: Path, repeat: int = 9) -> dict:
+def measure_scenario(path: Path, repeat: int = 9, backend: str | None = None) -> dict:
     """Wall time of one JSBSim scenario against its parts and against the minimal closed loop.
 
     After one warm-up, each of ``repeat`` turns flies the runner, the minimal loop, the bare
@@ -213,7 +218,7 @@ def measure_scenario(path: Path, repeat: int = 9) -> dict:
     steadier than ratios of separately taken times. Ratios are medians over the turns, times
     medians too.
     """
-    case = _Case(path)
+    case = _Case(path, backend)
     case.runner(), case.minimal(), case.runner_timed()  # warm-up: imports, caches
     turns, result, timed = [], None, None
     for _ in range(repeat):
@@ -233,6 +238,7 @@ def measure_scenario(path: Path, repeat: int = 9) -> dict:
 
     return {
         "scenario": str(path),
+        "backend": case.sc.controller.backend,
         "status": result.status,
         "duration_s": case.sc.duration_s,
         "plant_steps": case.steps,
@@ -310,20 +316,27 @@ def main() -> None:
     parser.add_argument(
         "--scenario", type=Path, default=None, help="scenario file (flown on JSBSim)"
     )
+    parser.add_argument(
+        "--backend",
+        choices=("scipy", "slycot", "newton"),
+        default=None,
+        help="Riccati backend instead of the scenario's (scipy: a full CARE every step)",
+    )
     parser.add_argument("--steps", type=int, default=60_000, help="steps per micro measurement")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     args = parser.parse_args()
     from threadpoolctl import threadpool_limits
 
     with threadpool_limits(limits=1):  # BLAS threads only add jitter to 8x8 problems
-        sc = measure_scenario(args.scenario or _default_scenario())
+        sc = measure_scenario(args.scenario or _default_scenario(), backend=args.backend)
         r = measure(args.steps)
     if args.json:
         print(json.dumps({**sc, "micro": r}, indent=2))
         return
     print(
         f"{Path(sc['scenario']).name} on JSBSim ({sc['duration_s']:.0f} s, {sc['plant_steps']} "
-        f"steps, {sc['controller_calls']} control calls, status {sc['status']}), medians of "
+        f"steps, {sc['controller_calls']} control calls, {sc['backend']} backend, status "
+        f"{sc['status']}), medians of "
         f"{sc['repeat']} turns:"
     )
     print(
