@@ -521,7 +521,9 @@ class JSBSimPlant(Plant):
     @property
     def x(self) -> np.ndarray:
         """Current stability-axis state [U V W P Q R θ φ] (at the trim α0)."""
-        return body_to_stability([n.get_double_value() for n in self._state_nodes], self._alpha0)
+        return np.array(
+            _body_to_stability_values(list(map(_READ, self._state_nodes)), *self._cs_alpha0)
+        )
 
     @property
     def surfaces_rad(self) -> np.ndarray:
