@@ -339,13 +339,14 @@ def _channel(surface: str, fl: FloatingModel) -> str:
     <test value="{pre}cmd-rad">
      fcs/direct-mode == 1
     </test>
+    <clipto><min>-{pre}limit-rad</min><max>{pre}limit-rad</max></clipto>
    </switch>
    <fcs_function name="{pre}lagged-rad">
     <function>
-     <sum>{_p(pre + "lagged-rad")}{
+     <sum>{_p(pre + "actuator-rad")}{
         _product(
             _p(pre + "lag-gain"),
-            "<difference>" + _p(pre + "demand-rad") + _p(pre + "lagged-rad") + "</difference>",
+            "<difference>" + _p(pre + "demand-rad") + _p(pre + "actuator-rad") + "</difference>",
         )
     }</sum>
     </function>

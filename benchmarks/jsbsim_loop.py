@@ -174,6 +174,7 @@ class _Case:
                     known,
                     self.model.B(x)[:, i],
                     sc.accommodation.disturbance_feedforward,
+                    float(u_trim[i]),
                 )
                 known = d.effectiveness
                 law.notify_fault(t, d)

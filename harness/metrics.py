@@ -54,6 +54,14 @@ def _event_time(events: list[dict], kind: str) -> float | None:
     return None
 
 
+def _kleinman_iterations(events: list[dict]) -> int | None:
+    for kind in ("converged", "diagnosis"):
+        for ev in events:
+            if ev["kind"] == kind and ev.get("iterations") is not None:
+                return int(ev["iterations"])
+    return None
+
+
 def compute_metrics(result: RunResult) -> dict:
     """Compute the run's metrics.
 
@@ -165,7 +173,10 @@ def compute_metrics(result: RunResult) -> dict:
         "t_i0_s": iterates[0]["time_s"] if iterates else None,
         # t_fc: the full faulty-model law takes over (NPA: at convergence; direct/ideal: switch)
         "t_fc_s": _event_time(events, "converged") or _event_time(events, "switch"),
-        "iterations": len(iterates),
+        # Kleinman iterations to convergence (NPA: at convergence; direct/ideal: computed at
+        # diagnosis to time the switch); iterates_applied counts only those NPA flew with
+        "iterations": _kleinman_iterations(events),
+        "iterates_applied": len(iterates),
         "failures": [ev for ev in events if ev["kind"] == "failure"],
     }
     return out

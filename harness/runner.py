@@ -136,6 +136,7 @@ def diagnosis_for(
     previous: np.ndarray,
     B_column: np.ndarray,
     feedforward: bool,
+    trim_rad: float = 0.0,
 ) -> Diagnosis:
     """What a perfect diagnosis module hands the controller about ``fault``.
 
@@ -160,6 +161,9 @@ def diagnosis_for(
         The model's input column of the faulty surface.
     feedforward : bool
         Whether stuck deflections are handed over as a disturbance.
+    trim_rad : float
+        The surface's trim deflection, rad. The controller's inputs are measured from it, while
+        a hardover drives the surface to the absolute stop ``direction * limit_rad``.
 
     Returns
     -------
@@ -177,7 +181,7 @@ def diagnosis_for(
             if fault.kind == "stuck":
                 pos = position_rad if fault.position_rad is None else fault.position_rad
             else:
-                pos = fault.direction * limit_rad
+                pos = fault.direction * limit_rad - trim_rad
             disturbance = np.asarray(B_column, dtype=float) * float(pos)
     return Diagnosis(effectiveness=eff, disturbance=disturbance)
 
@@ -358,6 +362,7 @@ def run_scenario(
                         known_eff,
                         model.B(x)[:, i],
                         feedforward,
+                        float(u_trim[i]),
                     )
                     known_eff = diag.effectiveness
                     law.notify_fault(tp, diag)

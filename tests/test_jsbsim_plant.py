@@ -201,7 +201,37 @@ def test_position_limit_and_lag(plant):
     assert plant.surfaces_rad[0] == pytest.approx(0.05 * gain, rel=1e-12)
     for _ in range(240):
         plant.step(np.array([0.5, 0.0, 0.0]))
-    assert plant.surfaces_rad[0] == pytest.approx(0.1, abs=1e-15)  # travel limit
+        assert plant.surfaces_rad[0] <= 0.1
+    # the demand is clipped to the travel before the lag: the lag closes on the stop itself
+    expect = 0.1 - (0.1 - 0.05 * gain) * (1.0 - gain) ** 240
+    assert plant.surfaces_rad[0] == pytest.approx(expect, rel=1e-12)
+
+
+@pytest.mark.parametrize("lag_s", [0.0, 0.15])
+def test_actuator_matches_the_native_one_through_saturation_and_reversal(plant, lag_s):
+    """Same actuator as harness.actuation: demand clipped first, so nothing winds up at the stop."""
+    from harness.actuation import SurfaceLayer
+
+    acts = (ActuatorSpec(0.2, 0.6, lag_s), ActuatorSpec(0.35, 0.7, lag_s), ActuatorSpec(0.3, 1.0))
+    u0 = plant.trim.u_rad
+    plant.initialize(plant.x_trim, u0, acts)
+    native = SurfaceLayer(acts, PLANT_DT_S)
+    native.reset(u0)
+    t = np.arange(480) * PLANT_DT_S
+    # far past every stop for 1.5 s, then reversed past the other stop, then a small sine
+    cmds = np.where(t[:, None] < 1.5, [0.8, 1.0, 0.9], [-0.6, -0.9, -0.7])
+    cmds[t >= 3.0] = 0.05 * np.sin(4.0 * t[t >= 3.0])[:, None]
+    jsb, nat = [], []
+    for c in cmds:
+        plant.step(c)
+        native.advance(c, plant.x_trim)
+        jsb.append(plant.surfaces_rad)
+        nat.append(list(native.position_rad))
+    jsb, nat = np.array(jsb), np.array(nat)
+    np.testing.assert_allclose(jsb, nat, rtol=0, atol=1e-12)
+    # off the stop the first step after the reversal, as a clipped demand must
+    k = int(np.searchsorted(t, 1.5))
+    assert np.all(np.abs(jsb[k]) < [0.2, 0.35, 0.3])
 
 
 def _fly(p, x0, cmds, fault=None, at=0):

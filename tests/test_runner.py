@@ -174,3 +174,17 @@ def test_cli_run_writes_all_outputs(tmp_path, capsys):
         assert col in header
     out = capsys.readouterr().out
     assert "status ok" in out and "figure.png" in out
+
+
+def test_hardover_disturbance_is_measured_from_the_trim_deflection():
+    """The controller's inputs are trim-relative; the hardover stop is absolute."""
+    from harness.runner import diagnosis_for
+
+    b = np.array([0.0, 1.0, -2.0])
+    f = FaultSpec("elevator", "hardover", 1.0, direction=-1)
+    d = diagnosis_for(f, 0.0, 0.35, np.ones(3), b, True, trim_rad=0.01)
+    np.testing.assert_allclose(d.disturbance, b * (-0.35 - 0.01), rtol=1e-15)
+    assert d.effectiveness.tolist() == [0.0, 1.0, 1.0]
+    stuck = FaultSpec("elevator", "stuck", 1.0, position_rad=0.02)  # given from trim already
+    d = diagnosis_for(stuck, 0.5, 0.35, np.ones(3), b, True, trim_rad=0.01)
+    np.testing.assert_allclose(d.disturbance, b * 0.02, rtol=1e-15)

@@ -118,10 +118,11 @@
     <test value="fcs/elevator/cmd-rad">
      fcs/direct-mode == 1
     </test>
+    <clipto><min>-fcs/elevator/limit-rad</min><max>fcs/elevator/limit-rad</max></clipto>
    </switch>
    <fcs_function name="fcs/elevator/lagged-rad">
     <function>
-     <sum><property>fcs/elevator/lagged-rad</property><product><property>fcs/elevator/lag-gain</property><difference><property>fcs/elevator/demand-rad</property><property>fcs/elevator/lagged-rad</property></difference></product></sum>
+     <sum><property>fcs/elevator/actuator-rad</property><product><property>fcs/elevator/lag-gain</property><difference><property>fcs/elevator/demand-rad</property><property>fcs/elevator/actuator-rad</property></difference></product></sum>
     </function>
    </fcs_function>
    <actuator name="fcs/elevator/actuator-rad">
@@ -168,10 +169,11 @@
     <test value="fcs/aileron/cmd-rad">
      fcs/direct-mode == 1
     </test>
+    <clipto><min>-fcs/aileron/limit-rad</min><max>fcs/aileron/limit-rad</max></clipto>
    </switch>
    <fcs_function name="fcs/aileron/lagged-rad">
     <function>
-     <sum><property>fcs/aileron/lagged-rad</property><product><property>fcs/aileron/lag-gain</property><difference><property>fcs/aileron/demand-rad</property><property>fcs/aileron/lagged-rad</property></difference></product></sum>
+     <sum><property>fcs/aileron/actuator-rad</property><product><property>fcs/aileron/lag-gain</property><difference><property>fcs/aileron/demand-rad</property><property>fcs/aileron/actuator-rad</property></difference></product></sum>
     </function>
    </fcs_function>
    <actuator name="fcs/aileron/actuator-rad">
@@ -218,10 +220,11 @@
     <test value="fcs/rudder/cmd-rad">
      fcs/direct-mode == 1
     </test>
+    <clipto><min>-fcs/rudder/limit-rad</min><max>fcs/rudder/limit-rad</max></clipto>
    </switch>
    <fcs_function name="fcs/rudder/lagged-rad">
     <function>
-     <sum><property>fcs/rudder/lagged-rad</property><product><property>fcs/rudder/lag-gain</property><difference><property>fcs/rudder/demand-rad</property><property>fcs/rudder/lagged-rad</property></difference></product></sum>
+     <sum><property>fcs/rudder/actuator-rad</property><product><property>fcs/rudder/lag-gain</property><difference><property>fcs/rudder/demand-rad</property><property>fcs/rudder/actuator-rad</property></difference></product></sum>
     </function>
    </fcs_function>
    <actuator name="fcs/rudder/actuator-rad">
