@@ -272,7 +272,10 @@ def _loc_to_path(loc: tuple[Any, ...]) -> str:
 
 
 def _first_error_line(exc: ValidationError) -> str:
-    err = exc.errors(include_url=False)[0]
+    errors = exc.errors(include_url=False)
+    # a misspelt key shows up twice: unknown under its wrong name, missing under the right one;
+    # the unknown one names what the user actually wrote
+    err = next((e for e in errors if e["type"] == "extra_forbidden"), errors[0])
     path = _loc_to_path(err["loc"])
     kind = err["type"]
     if kind == "missing":
@@ -285,7 +288,9 @@ def _first_error_line(exc: ValidationError) -> str:
         return f"{path}.kind: {tag!r} is not one of {expected}"
     if kind == "union_tag_not_found":
         return f"{path}.kind: required field is missing"
-    return f"{path}: {err['msg'].lower()} (got {err['input']!r})"
+    msg = err["msg"]
+    msg = msg[:1].lower() + msg[1:]  # "Input should be ..." reads on after the path
+    return f"{path}: {msg} (got {err['input']!r})"
 
 
 def _check_consistency(sc: Scenario) -> None:
@@ -322,6 +327,23 @@ def _check_consistency(sc: Scenario) -> None:
                     f"faults[{i}].position_rad: {f.position_rad!r} exceeds the {f.surface} travel "
                     f"limit {lim!r} rad"
                 )
+    env = sc.envelope
+    bound_of = {
+        "dU_fps": "dU_max_fps",
+        "V_fps": "VW_max_fps",
+        "W_fps": "VW_max_fps",
+        "P_radps": "rate_max_radps",
+        "Q_radps": "rate_max_radps",
+        "R_radps": "rate_max_radps",
+        "theta_rad": "angle_max_rad",
+        "phi_rad": "angle_max_rad",
+    }
+    for name, bound in bound_of.items():
+        value = getattr(sc.initial, name)
+        if abs(value) > getattr(env, bound):  # the run would end "diverged" at t = 0
+            raise InputError(
+                f"initial.{name}: {value!r} is outside envelope.{bound} = {getattr(env, bound)!r}"
+            )
     if sc.reference.kind != "constant" and sc.reference.time_s >= sc.duration_s:
         raise InputError(
             f"reference.time_s: {sc.reference.time_s!r} is not before the end of the run "

@@ -43,6 +43,21 @@ def test_compare_scenario_native_plants(tmp_path, capsys):
     assert "| status | ok | ok |" in capsys.readouterr().out
 
 
+def test_compare_exits_1_when_a_run_diverges(tmp_path, capsys):
+    raw = dict(
+        SHORT,
+        faults=[{"surface": "elevator", "kind": "hardover", "time_s": 1.0, "direction": 1}],
+        accommodation={"strategy": "none"},
+        envelope={"rate_max_radps": 0.05},
+        duration_s=30.0,
+    )
+    path = tmp_path / "s.yaml"
+    path.write_text(yaml.safe_dump(raw))
+    out = tmp_path / "cmp"
+    assert main(["compare", str(path), "--plants", "sdc,nonlinear", "--out", str(out)]) == 1
+    assert "| status | diverged | diverged |" in capsys.readouterr().out
+
+
 @pytest.mark.slow
 def test_compare_open_loop_includes_jsbsim(tmp_path):
     base = {**SHORT, "faults": [], "duration_s": 4.0}

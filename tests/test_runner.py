@@ -12,6 +12,7 @@ import yaml
 
 from aircraft import dc8
 from harness.cli import main
+from harness.errors import InputError
 from harness.outputs import OUTPUT_FILES, write_run
 from harness.plants.native import NativePlant
 from harness.runner import build_law, reference_signal, run_scenario
@@ -144,7 +145,10 @@ def test_divergence_is_a_status_and_keeps_the_record(tmp_path, capsys):
 
 
 def test_state_outside_envelope_at_start_is_diverged():
-    sc = _scenario(envelope={"dU_max_fps": 1.0})
+    with pytest.raises(InputError, match=r"initial\.dU_fps: 5\.0 is outside envelope\.dU_max_fps"):
+        _scenario(envelope={"dU_max_fps": 1.0})  # a scenario file cannot ask for it
+    sc = _scenario()  # the runner still checks the first sample (model_copy skips validation)
+    sc = sc.model_copy(update={"envelope": sc.envelope.model_copy(update={"dU_max_fps": 1.0})})
     res = run_scenario(sc, progress=False)  # the initial dU = 5 ft/s is already outside
     assert res.status == "diverged" and res.recorder.n == 1
     assert res.reason.startswith("t = 0.000 s: |U - U0| = 5.0000 ft/s exceeds envelope.dU_max_fps")

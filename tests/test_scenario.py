@@ -100,6 +100,12 @@ def test_defaults_and_derived_views():
         (_with("actuators.canard", {}), "actuators.canard: unknown key"),
         (_with("initial.beta_deg", 2.0), "initial.beta_deg: unknown key (value 2.0)"),
         (_with("initial.phi_rad", float("nan")), "initial.phi_rad: input should be a finite number"),
+        (_with("initial.phi_rad", 2.0), "initial.phi_rad: 2.0 is outside envelope.angle_max_rad = 1.4"),
+        (_with("initial.dU_fps", -900.0), "initial.dU_fps: -900.0 is outside envelope.dU_max_fps"),
+        (_with("reference.output", "r_radps"), "reference.output: input should be 'U_fps', 'P_radps'"),
+        (_with("name", "../x"), "name: string should match pattern '^[A-Za-z0-9_.+-]+$'"),
+        ({k: v for k, v in BASE.items() if k != "duration_s"} | {"duraton_s": 60.0},
+         "duraton_s: unknown key (value 60.0)"),
         (_with("reference.kind", "ramp"), "reference.kind: input should be 'constant', 'step' or 'doublet'"),
         (_with("reference", {"kind": "step", "time_s": 40.0}), "reference.time_s: 40.0 is not before the end"),
         (_with("output.sample_times_s", [10.0, 31.0]), "output.sample_times_s[1]: 31.0 is after the end"),
@@ -146,3 +152,27 @@ def test_cli_bad_argument_exit_2(capsys):
     assert info.value.code == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "--plant" in err and "xplane" in err
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["run", "{scenario}", "--out", "{file}"], "--out: '{file}' exists and is not a folder"),
+        (["run", "{scenario}", "--out", "{file}/sub"], "--out: '{file}/sub' lies under '{file}', which is a file"),
+        (["compare", "{scenario}", "--out", "{file}"], "--out: '{file}' exists and is not a folder"),
+        (["regress", "ci", "--out", "{tmp}/r", "--junit", "{file}/j.xml"],
+         "--junit: '{file}/j.xml' lies under '{file}', which is a file"),
+        (["reproduce", "--out", "{tmp}/r", "--update-doc", "{tmp}/none.md"],
+         "--update-doc: '{tmp}/none.md' is not a file"),
+    ],
+)
+def test_cli_unusable_output_paths_exit_2_before_any_work(tmp_path, capsys, argv, message):
+    scenario = tmp_path / "ok.yaml"
+    scenario.write_text(yaml.safe_dump(BASE))
+    (tmp_path / "afile").write_text("")
+    names = {"scenario": scenario, "file": tmp_path / "afile", "tmp": tmp_path}
+    assert main([a.format(**names) for a in argv]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == "ftcsim: error: " + message.format(**names)
+    assert len(err.splitlines()) == 1
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["afile", "ok.yaml"]

@@ -6,11 +6,13 @@ Argument types shared by several sub-commands live here.
 from __future__ import annotations
 
 import argparse
+import os
 from collections.abc import Callable
+from pathlib import Path
 
 from harness.errors import InputError
 
-__all__ = ["int_at_least", "parse_plants"]
+__all__ = ["check_out_dir", "check_out_file", "int_at_least", "parse_plants"]
 
 
 def int_at_least(minimum: int) -> Callable[[str], int]:
@@ -46,3 +48,50 @@ def parse_plants(text: str, minimum: int = 1) -> tuple[str, ...]:
             f"{', '.join(PLANT_NAMES)}, each once"
         )
     return plants
+
+
+def _creatable(path: Path, option: str) -> None:
+    """The nearest existing ancestor of ``path`` must be a writable directory."""
+    parent = path.parent
+    while not parent.exists():
+        parent = parent.parent
+    if not parent.is_dir():
+        raise InputError(f"{option}: {str(path)!r} lies under {str(parent)!r}, which is a file")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise InputError(f"{option}: {str(path)!r} cannot be created in {str(parent)!r}")
+
+
+def check_out_dir(path: Path, option: str = "--out") -> None:
+    """Check, before any work, that ``path`` is or can become a writable folder.
+
+    Raises
+    ------
+    InputError
+        One line naming ``option`` and the path.
+    """
+    path = Path(path)
+    if path.exists():
+        if not path.is_dir():
+            raise InputError(f"{option}: {str(path)!r} exists and is not a folder")
+        if not os.access(path, os.W_OK | os.X_OK):
+            raise InputError(f"{option}: folder {str(path)!r} is not writable")
+        return
+    _creatable(path, option)
+
+
+def check_out_file(path: Path, option: str) -> None:
+    """Check, before any work, that ``path`` is or can become a writable file.
+
+    Raises
+    ------
+    InputError
+        One line naming ``option`` and the path.
+    """
+    path = Path(path)
+    if path.exists():
+        if path.is_dir():
+            raise InputError(f"{option}: {str(path)!r} is a folder, not a file")
+        if not os.access(path, os.W_OK):
+            raise InputError(f"{option}: file {str(path)!r} is not writable")
+        return
+    _creatable(path, option)

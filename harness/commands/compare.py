@@ -36,7 +36,7 @@ from pathlib import Path
 
 import numpy as np
 
-from harness.commands import parse_plants
+from harness.commands import check_out_dir, parse_plants
 from harness.errors import InputError
 
 __all__ = [
@@ -308,13 +308,16 @@ def compare_command(args: argparse.Namespace) -> int:
     sc = None if args.what is None else load_scenario(Path(args.what))
     if args.open_loop:
         out = args.out or Path("runs") / "compare-open-loop"
-        compare_open_loop(sc, plants, out)
+        check_out_dir(out)
+        doc = compare_open_loop(sc, plants, out)
+        runs = [m for d in doc["doublets"].values() for m in d["metrics"].values()]
     else:
         out = args.out or Path("runs") / f"compare-{sc.name}"
-        compare_scenario(sc, plants, out)
+        check_out_dir(out)
+        runs = list(compare_scenario(sc, plants, out)["metrics"].values())
     print((out / "comparison.md").read_text())
     print(f"wrote {out}/ (overlay and difference figures, comparison.md/.json, per-plant runs)")
-    return 0
+    return 0 if all(m["status"] == "ok" for m in runs) else 1  # as `ftcsim run`
 
 
 def _modes_command(args: argparse.Namespace) -> int:

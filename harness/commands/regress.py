@@ -15,7 +15,7 @@ import xml.etree.ElementTree as ET
 from dataclasses import asdict
 from pathlib import Path
 
-from harness.commands import int_at_least
+from harness.commands import check_out_dir, check_out_file, int_at_least
 
 __all__ = ["add_parser", "regress_command"]
 
@@ -213,6 +213,12 @@ def regress_command(args: argparse.Namespace) -> int:
     out_dir = args.out or Path("runs") / f"regress-{suite.name}"
     now = environment_metadata()
     root = args.baselines or BASELINE_ROOT
+    if args.update:
+        check_out_dir(root, "--baselines")
+    else:
+        check_out_dir(out_dir)
+        if args.junit is not None:
+            check_out_file(args.junit, "--junit")
     t0 = time.perf_counter()
     obtained = run_suite(suite, suite_path, jobs=args.jobs, progress=not args.quiet)
     total = time.perf_counter() - t0

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from harness.commands import parse_plants
+from harness.commands import check_out_dir, check_out_file, parse_plants
 from harness.errors import InputError
 
 __all__ = ["add_parser", "reproduce_command"]
@@ -42,8 +42,12 @@ def reproduce_command(args: argparse.Namespace) -> int:
     from harness.reproduce import reproduce
 
     plants = parse_plants(args.plants)
+    check_out_dir(args.out)
     if args.update_doc is not None:
-        text = args.update_doc.read_text() if args.update_doc.exists() else ""
+        if not args.update_doc.is_file():
+            raise InputError(f"--update-doc: {str(args.update_doc)!r} is not a file")
+        check_out_file(args.update_doc, "--update-doc")
+        text = args.update_doc.read_text()
         if _BEGIN not in text or _END not in text:
             raise InputError(f"--update-doc: {str(args.update_doc)!r} has no {_BEGIN} ... {_END}")
     table = reproduce(args.out, plants)

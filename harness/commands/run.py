@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from harness.commands import check_out_dir
 from harness.plants import PLANT_NAMES
 
 __all__ = ["add_parser", "run_command", "summary_lines"]
@@ -76,6 +77,7 @@ def run_command(args: argparse.Namespace) -> int:
     out = args.out
     if out is None:
         out = Path("runs") / (sc.name if args.plant is None else f"{sc.name}-{args.plant}")
+    check_out_dir(out)
     result = run_scenario(sc, progress=not args.quiet)
     metrics = write_run(result, out, figure=False if args.no_figure else None)
     for line in summary_lines(metrics, out, result.wall_s):

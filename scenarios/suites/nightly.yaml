@@ -135,17 +135,19 @@ cases:
     scenario: ../faults/elevator-hardover.yaml
     plant: nonlinear
     # the aircraft departs: past the fault its path is chaotic (a 1e-16 change moves the
-    # divergence visibly), so compare the verdict and when it comes, not the histories
+    # divergence visibly; another CPU's BLAS rounding moved it by 0.3 s), so compare the
+    # verdict and, to a second, when it comes; not the histories
     metrics:
       - status
-      - {name: t_end_s, atol: 0.1}
+      - {name: t_end_s, atol: 1.0}
     columns: []
   - id: faults-elevator-hardover-jsbsim
     scenario: ../faults/elevator-hardover.yaml
     plant: jsbsim
     # the aircraft departs: past the fault its path is chaotic (a 1e-16 change moves the
-    # divergence visibly), so compare the verdict and when it comes, not the histories
+    # divergence visibly; another CPU's BLAS rounding moved it by 0.3 s), so compare the
+    # verdict and, to a second, when it comes; not the histories
     metrics:
       - status
-      - {name: t_end_s, atol: 0.1}
+      - {name: t_end_s, atol: 1.0}
     columns: []
