@@ -9,8 +9,8 @@ the committed ones, so model and data cannot drift.
 Frame choice. JSBSim's body axes are the data's stability axes at the reference condition (x along
 the reference trim velocity): the data's derivatives, inertias and rates then enter JSBSim
 unrotated, the aerodynamic reference angle is α = 0 and the reference coefficients are the data's
-CL, CD. JSBSim's own trim lands a hair off α = 0 (its gravity and air density differ slightly from
-the data's g = 32.2 ft/s² and q̄ = 271 psf); the plant adapter converts body to stability axes at
+CL, CD. JSBSim's own trim lands a hair off α = 0 (its gravity is below the data's g = 32.2 ft/s²,
+its ISA q̄ below the printed 271 psf); the plant adapter converts body to stability axes at
 that trim α0 (:mod:`harness.plants.jsbsim`).
 
 Aerodynamics (one function per axis, every term inline so nothing is one frame stale):

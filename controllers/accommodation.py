@@ -43,7 +43,7 @@ Kleinman model (``kleinman_model``):
 ``tracking``
     Iterate k+1 uses A_f at the state at which its computation starts (the release time of
     iterate k). A ΔT test would measure the drift of A(x) as much as convergence (a prototype
-    plateaued at ‖ΔT‖/‖T‖ ≈ 1e-3–1e-2, see DESIGN-NOTES), so convergence is declared when the
+    plateaued at ‖ΔT‖/‖T‖ ≈ 1e-3–1e-2 on the DC-8 rudder loss), so convergence is declared when the
     relative CARE residual of T_k at the CURRENT state's A_f(x) is ≤ tol and A_f(x) − B_f G_k is
     Hurwitz: the iterate then is the SDRE solution where the aircraft is.
 

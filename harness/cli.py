@@ -1,4 +1,4 @@
-"""The ``ftcsim`` command line.
+"""The ftcsim command line: run, reproduce, regress, inspect and compare flight-control scenarios.
 
 Each sub-command lives in its own module under :mod:`harness.commands` and provides
 ``add_parser(subparsers)``, which registers its arguments and sets ``func`` (args -> exit code).

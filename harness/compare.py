@@ -94,23 +94,37 @@ def _plot_plants(
     fig, axes = plt.subplots(5, 2, figsize=(12, 11), sharex=True, layout="constrained")
     rc = None if ref is None else results[ref].recorder.columns()
     for ax, (name, label) in zip(axes.T.flat, SIGNALS, strict=True):
+        biggest = 0.0
         for plant, res in results.items():
             if plant == ref:
                 continue
             c = res.recorder.columns()
             n = len(c["t_s"]) if rc is None else min(len(c["t_s"]), len(rc["t_s"]))
             y = c[name][:n] if rc is None else c[name][:n] - rc[name][:n]
+            biggest = max(biggest, float(np.max(np.abs(y))) if n else 0.0)
             ax.plot(
                 c["t_s"][:n],
                 y,
                 color=_COLORS.get(plant, "k"),
                 ls=_STYLES.get(plant, "-"),
-                lw=_WIDTHS.get(plant, 1.2) if rc is None else 1.2,
-                alpha=_ALPHAS.get(plant, 1.0) if rc is None else 1.0,
+                lw=_WIDTHS.get(plant, 1.2),
+                alpha=_ALPHAS.get(plant, 1.0),
                 label=f"{plant} plant" if rc is None else f"{plant} − {ref}",
             )
+        zname = "z_" + name
+        if rc is None:
+            c = next(iter(results.values())).recorder.columns()
+            if zname in c:  # the outputs' reference: the same on every plant
+                ax.plot(c["t_s"], c[zname], color="tab:orange", lw=0.9, ls=":", label="reference")
+        else:
+            # a difference at rounding level gets an axis of rounding level, not one of 1e-19
+            scale = float(np.max(np.abs(rc[name]))) if len(rc[name]) else 0.0
+            floor = max(1e-9 * scale, 1e-15)
+            if biggest < floor:
+                ax.set_ylim(-floor, floor)
         ax.set_ylabel(label if rc is None else "Δ" + label)
-    finish_figure(fig, axes, events, title, path)
+    t_end = max(float(r.recorder.t_s[-1]) for r in results.values() if r.recorder.n)
+    finish_figure(fig, axes, events, title, path, xlim=(0.0, t_end))
 
 
 def _fmt(v) -> str:
@@ -125,6 +139,7 @@ def _fmt(v) -> str:
 
 _TABLE_ROWS = (
     ("status", "status"),
+    ("run ends at (s)", "t_end_s"),
     ("U settles at (ft/s)", "steady_U_fps"),
     ("abs(U − U0), last 5 s (ft/s)", "steady_error.U_fps"),
     ("p, last 5 s (rad/s)", "steady_error.p_radps"),
@@ -136,11 +151,21 @@ _TABLE_ROWS = (
     ("φ at its largest magnitude (rad)", "peaks.phi_rad.value"),
     ("β at its largest magnitude (rad)", "peaks.beta_rad.value"),
     ("t_fc (s)", "accommodation.t_fc_s"),
-    ("Kleinman iterates", "accommodation.iterations"),
+    ("Kleinman iterations", "accommodation.iterations"),
+    ("iterates flown (NPA)", "accommodation.iterates_applied"),
 )
 
 
-def _table(title: str, metrics: dict[str, dict], diffs: dict, ref: str) -> list[str]:
+def _cell(metrics: dict, path: str) -> str:
+    # a run that left the envelope has no steady state: its last-5-s numbers would mislead
+    if metrics["status"] != "ok" and path.startswith("steady"):
+        return "—"
+    return _fmt(metric_at(metrics, path))
+
+
+def _table(
+    title: str, metrics: dict[str, dict], diffs: dict, ref: str, controlled: bool = True
+) -> list[str]:
     plants = list(metrics)
     lines = [
         f"## {title}",
@@ -149,9 +174,9 @@ def _table(title: str, metrics: dict[str, dict], diffs: dict, ref: str) -> list[
         "|---|" + "---|" * len(plants),
     ]
     for label, path in _TABLE_ROWS:
-        lines.append(
-            f"| {label} | " + " | ".join(_fmt(metric_at(metrics[p], path)) for p in plants) + " |"
-        )
+        if not controlled and path.startswith("accommodation"):
+            continue  # open loop: no controller, nothing to accommodate
+        lines.append(f"| {label} | " + " | ".join(_cell(metrics[p], path) for p in plants) + " |")
     if diffs:
         others = list(diffs)
         lines += [
@@ -209,7 +234,9 @@ def compare_scenario(sc: Scenario, plants: tuple[str, ...], out_dir: Path) -> di
     ref = _reference(plants)
     diffs = _differences(results, ref)
     events = [
-        e for e in results[ref].events if e["kind"] in ("fault_injected", "diagnosis", "converged")
+        e
+        for e in results[ref].events
+        if e["kind"] in ("fault_injected", "diagnosis", "iterate", "converged", "switch")
     ]
     title = (
         f"{sc.name}: the same scenario on {', '.join(plants)} "
@@ -275,13 +302,14 @@ def compare_open_loop(base: Scenario | None, plants: tuple[str, ...], out_dir: P
             f"open loop: {dbl.surface} doublet ±{dbl.amplitude_rad} rad at "
             f"{dbl.time_s:g} s, {dbl.width_s:g} s each way"
         )
-        _plot_plants(results, title, out_dir / f"overlay-{dbl.surface}.png", [])
+        switches = [{"time_s": dbl.time_s + k * dbl.width_s, "kind": "doublet"} for k in range(3)]
+        _plot_plants(results, title, out_dir / f"overlay-{dbl.surface}.png", switches)
         if diffs:
             _plot_plants(
                 results,
                 title + f": differences against {ref}",
                 out_dir / f"difference-{dbl.surface}.png",
-                [],
+                switches,
                 ref=ref,
             )
         doc["doublets"][dbl.surface] = {
@@ -289,7 +317,7 @@ def compare_open_loop(base: Scenario | None, plants: tuple[str, ...], out_dir: P
             "metrics": metrics,
             "differences": diffs,
         }
-        lines += ["", *_table(title, metrics, diffs, ref)]
+        lines += ["", *_table(title, metrics, diffs, ref, controlled=False)]
     (out_dir / "comparison.json").write_text(json.dumps(doc, indent=2) + "\n")
     (out_dir / "comparison.md").write_text("\n".join(lines))
     return doc

@@ -68,8 +68,12 @@ def write_run(result: RunResult, out_dir: str | Path, figure: bool | None = None
                 f"{sc.name}: plant {sc.plant.type}, SDC model {sc.model.sdc_variant}, "
                 f"accommodation {sc.accommodation.strategy} — status {result.status}"
             )
+            events = list(result.events)
+            if result.status != "ok":  # the instant and the reason the run ended
+                title += f"\n{result.reason}"
+                events.append({"time_s": float(cols["t_s"][-1]), "kind": result.status})
             limits = tuple(a.position_limit_rad for a in sc.actuator_specs())
-            plot_run(cols, result.events, title, tmp / "figure.png", limits)
+            plot_run(cols, events, title, tmp / "figure.png", limits)
         out_dir.mkdir(parents=True, exist_ok=True)
         for name in OUTPUT_FILES:
             src = tmp / name

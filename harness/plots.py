@@ -1,8 +1,9 @@
 """Figures in the layout of the paper's Figures 1–3.
 
-Left column: the outputs U, p, q, r against time; right column: δE, δA, δR (command dashed, actual
-position solid) and the bank angle φ. The fault, the diagnosis, every Kleinman iterate and the
-convergence instant t_fc are marked on every panel.
+Left column: the outputs U, p, q, r against time with their references; right column: δE, δA, δR
+(command dashed, actual position solid) and the bank angle φ. The fault, the diagnosis, every
+Kleinman iterate, the convergence instant t_fc and, for a run that did not end ok, the instant it
+ended are marked on every panel.
 """
 
 from __future__ import annotations
@@ -34,6 +35,10 @@ _EVENT_STYLE = {
     "diagnosis": ("tab:orange", "--", "diagnosis"),
     "iterate": ("0.6", ":", "Kleinman iterate"),
     "converged": ("tab:green", "-.", "t_fc"),
+    "switch": ("tab:green", "-.", "t_fc"),  # direct and ideal switch laws at t_fc
+    "doublet": ("tab:brown", ":", "doublet switches"),
+    "diverged": ("k", "-", "run ends: envelope left"),
+    "failed": ("k", "-", "run ends: numerical failure"),
 }
 
 
@@ -44,7 +49,8 @@ def mark_events(ax, events: list[dict]) -> None:
         if style is None:
             continue
         color, ls, label = style
-        ax.axvline(ev["time_s"], color=color, ls=ls, lw=1.0, label=label, zorder=0)
+        lw = 1.6 if ev["kind"] in ("diverged", "failed") else 1.0
+        ax.axvline(ev["time_s"], color=color, ls=ls, lw=lw, label=label, zorder=0)
 
 
 def _mark_travel(ax, cmd: np.ndarray, surf: np.ndarray, lim: float) -> None:
@@ -54,15 +60,9 @@ def _mark_travel(ax, cmd: np.ndarray, surf: np.ndarray, lim: float) -> None:
             ax.axhline(sign * lim, color="tab:red", lw=0.8, ls=":", label="travel limit")
     if np.max(np.abs(cmd)) > 2.0 * lim:
         ax.set_ylim(-2.2 * lim, 2.2 * lim)
-        ax.text(
-            0.99,
-            0.03,
-            "command clipped at ±2× travel",
-            ha="right",
-            va="bottom",
-            fontsize=7,
-            color="0.4",
-            transform=ax.transAxes,
+        # above the panel, not on it: the traces fill a runaway panel
+        ax.set_title(
+            "command off-scale: axis stops at ±2× travel", loc="right", fontsize=7, color="0.3"
         )
 
 
@@ -103,12 +103,16 @@ def plot_run(
             ax.plot(t, columns[name], color="tab:purple", lw=1.4, label="φ")
         else:
             cmd, surf = columns[f"{name}_cmd_rad"], columns[f"{name}_rad"]
-            ax.plot(t, cmd, color="tab:gray", lw=1.0, ls="--", label="command")
-            ax.plot(t, surf, color="tab:blue", lw=1.4, label="surface")
+            # the command on top, dashed: where the surface follows it both stay visible
+            ax.plot(t, surf, color="tab:brown", lw=1.8, alpha=0.8, label="surface position")
+            ax.plot(t, cmd, color="0.25", lw=1.0, ls=(0, (4, 2)), label="surface command", zorder=3)
             if limits_rad is not None:
                 _mark_travel(ax, cmd, surf, limits_rad[row])
         ax.set_ylabel(label)
-    finish_figure(fig, axes, events, title, path, xlim=(t[0], t[-1]), dpi=110)
+    # a run that ended early: a little room past its end, so the end marker stands clear
+    early = any(ev["kind"] in ("diverged", "failed") for ev in events)
+    pad = 0.02 * (t[-1] - t[0]) if early else 0.0
+    finish_figure(fig, axes, events, title, path, xlim=(t[0], t[-1] + pad), dpi=110)
 
 
 def finish_figure(

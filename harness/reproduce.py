@@ -10,6 +10,7 @@ this command's output, pasted between its markers, never typed by hand.
 from __future__ import annotations
 
 import json
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -101,7 +102,7 @@ _ROWS = {
     ],
     "npa": [
         *_steady_rows("e_fc (eq 31)", "u_fc (eq 31)"),
-        ("Kleinman iterates to t_fc", None, "accommodation.iterations"),
+        ("Kleinman iterations to t_fc", None, "accommodation.iterations"),
         ("t_fc (s)", None, "accommodation.t_fc_s"),
     ],
 }
@@ -149,7 +150,12 @@ def _comparison_rows(folder: str, cols: list[Column], metrics: dict) -> list[str
     return lines
 
 
-def reproduce(out_dir: Path, plants: tuple[str, ...], progress: bool = False) -> Path:
+def reproduce(
+    out_dir: Path,
+    plants: tuple[str, ...],
+    progress: bool = False,
+    report: Callable[[str], None] | None = None,
+) -> Path:
     """Run the paper's cases and write figures, ``metrics.json`` files and ``table.md``.
 
     Parameters
@@ -160,6 +166,8 @@ def reproduce(out_dir: Path, plants: tuple[str, ...], progress: bool = False) ->
         Plants to fly (``sdc``, ``nonlinear``, ``jsbsim``).
     progress : bool
         Progress bars.
+    report : callable, optional
+        Called with one line per finished run (``[k/n] case on plant: status``).
 
     Returns
     -------
@@ -170,11 +178,18 @@ def reproduce(out_dir: Path, plants: tuple[str, ...], progress: bool = False) ->
     paper = yaml.safe_load(PAPER_RESULTS.read_text())
     cols = [Column(p, v) for v in ("consistent", "paper") for p in plants]
     metrics: dict[tuple[str, str, str], dict] = {}
+    total, done = 2 * len(CASES) * len(cols), 0
     for folder in ("paper", "tuned"):
         for case in CASES:
             for c in cols:
                 sc = _scenario(case, c, folder)
                 res = run_scenario(sc, progress=progress)
+                done += 1
+                if report is not None:
+                    report(
+                        f"[{done}/{total}] {folder}/{case} on {c.plant} ({c.variant} SDC model): "
+                        f"{res.status} ({res.wall_s:.1f} s)"
+                    )
                 run_dir = out_dir / "runs" / f"{folder}-{case}-{c.key}"
                 m = write_run(res, run_dir)
                 metrics[(folder, case, c.key)] = m

@@ -23,7 +23,14 @@ SHORT = {
 
 def test_doublet_shape():
     d = Doublet("rudder", 0.02, 1.0, 0.5)
-    assert [d.value(t) for t in (0.99, 1.0, 1.49, 1.5, 1.99, 2.0)] == [0, 0.02, 0.02, -0.02, -0.02, 0]
+    assert [d.value(t) for t in (0.99, 1.0, 1.49, 1.5, 1.99, 2.0)] == [
+        0,
+        0.02,
+        0.02,
+        -0.02,
+        -0.02,
+        0,
+    ]
     law = OpenLoopInputs(d)
     assert np.array_equal(law.control(1.2, np.zeros(8), np.zeros(4)), [0.0, 0.0, 0.02])
 
@@ -64,8 +71,12 @@ def test_compare_open_loop_includes_jsbsim(tmp_path):
     path = tmp_path / "b.yaml"
     path.write_text(yaml.safe_dump(base))
     out = tmp_path / "ol"
-    assert main(["compare", "--open-loop", str(path), "--out", str(out), "--plants",
-                 "nonlinear,jsbsim"]) == 0
+    assert (
+        main(
+            ["compare", "--open-loop", str(path), "--out", str(out), "--plants", "nonlinear,jsbsim"]
+        )
+        == 0
+    )
     doc = json.loads((out / "comparison.json").read_text())
     assert set(doc["doublets"]) == {"elevator", "aileron", "rudder"}
     for surface, entry in doc["doublets"].items():
@@ -82,3 +93,14 @@ def test_compare_bad_arguments(tmp_path, capsys):
     assert main(["compare"]) == 2
     assert "give a scenario file" in capsys.readouterr().err
     assert main(["compare", str(tmp_path / "none.yaml")]) == 2
+    capsys.readouterr()
+    for argv, option in (
+        (["compare", "modes", "--plants", "sdc,jsbsim"], "--plants"),
+        (["compare", "modes", "--out", str(tmp_path / "m")], "--out"),
+        (["compare", "modes", "--open-loop"], "--open-loop"),
+        (["compare", "--open-loop", "--json"], "--json"),
+    ):
+        assert main(argv) == 2, argv
+        err = capsys.readouterr().err.strip()
+        assert len(err.splitlines()) == 1 and option in err, err
+    assert sorted(p.name for p in tmp_path.iterdir()) == []

@@ -87,7 +87,7 @@ def test_non_stabilizing_start_is_reported_not_converged():
 
 
 def test_never_converged_with_a_non_hurwitz_loop_from_bad_starts():
-    # From non-stabilizing starts the iteration must never claim convergence (DESIGN-NOTES: it can
+    # From non-stabilizing starts the iteration must never claim convergence (it can
     # pass the ΔT test while heading for a non-stabilizing solution).
     claims = 0
     for seed in range(30):

@@ -55,8 +55,12 @@ def test_failed_trim_is_one_named_line_and_exit_1(tmp_path, capsys):
     data = yaml.safe_load(DEFAULT_DC8_FILE.read_text())
     data["longitudinal"]["CD"] = 0.3  # 16x the drag: more than four engines can give
     (tmp_path / "draggy.yaml").write_text(yaml.safe_dump(data))
-    sc = {"name": "draggy", "plant": {"type": "jsbsim"}, "duration_s": 6.0,
-          "model": {"aircraft_file": "draggy.yaml"}}
+    sc = {
+        "name": "draggy",
+        "plant": {"type": "jsbsim"},
+        "duration_s": 6.0,
+        "model": {"aircraft_file": "draggy.yaml"},
+    }
     (tmp_path / "s.yaml").write_text(yaml.safe_dump(sc))
     out = tmp_path / "out"
     assert main(["run", str(tmp_path / "s.yaml"), "--out", str(out), "--quiet"]) == 1

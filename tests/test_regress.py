@@ -33,8 +33,11 @@ def suite(tmp_path: Path) -> Path:
         "name": "mini",
         "grid_dt_s": 0.25,
         "defaults": {
-            "metrics": ["status", "steady_error.U_fps",
-                        {"name": "steady_error.r_radps", "atol": 1e-9}],
+            "metrics": [
+                "status",
+                "steady_error.U_fps",
+                {"name": "steady_error.r_radps", "atol": 1e-9},
+            ],
             "columns": ["U_fps", "R_radps", {"name": "phi_rad", "angle": True}],
         },
         "cases": [{"id": "a", "scenario": "a.yaml"}, {"id": "b", "scenario": "b.yaml"}],

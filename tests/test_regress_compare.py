@@ -31,8 +31,9 @@ def test_wrapped_angles():
 
 
 def test_column_reports_worst_sample_and_time():
-    r = compare_item("U", "column", [1.0, 2.0, 3.5], [1.0, 2.0, 3.0], 0.1, 0.0, False,
-                     t_s=[0.0, 0.5, 1.0])
+    r = compare_item(
+        "U", "column", [1.0, 2.0, 3.5], [1.0, 2.0, 3.0], 0.1, 0.0, False, t_s=[0.0, 0.5, 1.0]
+    )
     assert not r.passed
     assert (r.obtained, r.expected, r.time_s) == (3.5, 3.0, 1.0)
 
@@ -63,8 +64,14 @@ def test_suite_rejects_bad_fields(tmp_path):
     (tmp_path / "good.yaml").write_text(yaml.safe_dump(good))
     assert load_suite(tmp_path / "good.yaml").cases[0].metrics[0].name == "status"
     bad_cases = [
-        ({**good, "cases": [{**good["cases"][0], "tolerance": 1}]}, "cases[0].tolerance: unknown key"),
-        ({**good, "cases": [{**good["cases"][0], "scenario": "nope.yaml"}]}, "cannot read scenario"),
+        (
+            {**good, "cases": [{**good["cases"][0], "tolerance": 1}]},
+            "cases[0].tolerance: unknown key",
+        ),
+        (
+            {**good, "cases": [{**good["cases"][0], "scenario": "nope.yaml"}]},
+            "cannot read scenario",
+        ),
         ({**good, "cases": [good["cases"][0]] * 2}, "cases[1].id: 'a' is used twice"),
         ({**good, "cases": [{"id": "a", "scenario": "s.yaml"}]}, "compares nothing"),
         ({**good, "cases": [{**good["cases"][0], "plant": "xplane"}]}, "cases[0].plant: 'xplane'"),

@@ -76,8 +76,9 @@ def test_rudder_with_eta_zero_has_no_effect_on_plant(ac, plant_name):
 
 
 def test_stuck_surface_holds_in_a_run():
-    sc = _scenario(faults=[{"surface": "elevator", "kind": "stuck", "time_s": 2.0,
-                            "position_rad": -0.002}])
+    sc = _scenario(
+        faults=[{"surface": "elevator", "kind": "stuck", "time_s": 2.0, "position_rad": -0.002}]
+    )
     cols = run_scenario(sc, progress=False).recorder.columns()
     after = cols["t_s"] > 2.0 + 1e-9
     assert np.all(cols["de_rad"][after] == -0.002)

@@ -65,7 +65,10 @@ def test_defaults_and_derived_views():
 @pytest.mark.parametrize(
     ("raw", "message"),
     [
-        (_with("plant.type", "xplane"), "plant.type: input should be 'sdc', 'nonlinear' or 'jsbsim'"),
+        (
+            _with("plant.type", "xplane"),
+            "plant.type: input should be 'sdc', 'nonlinear' or 'jsbsim'",
+        ),
         (_with("plant.dt_s", -0.01), "plant.dt_s: input should be greater than 0 (got -0.01)"),
         (_with("plant.dt_s", "0.01"), "plant.dt_s: input should be a valid number (got '0.01')"),
         (_with("duration_s", _DELETE), "duration_s: required field is missing"),
@@ -81,36 +84,88 @@ def test_defaults_and_derived_views():
         (_with("controller.rate_hz", 500.0), "controller.rate_hz: 500.0 gives a control period"),
         (_with("accommodation.strategy", "fast"), "accommodation.strategy: input should be 'none'"),
         (_with("accommodation.t_e_s", 0), "accommodation.t_e_s: input should be greater than 0"),
-        (_with("accommodation.max_iter", 2.5), "accommodation.max_iter: input should be a valid integer"),
-        (_with("accommodation.line_search", "yes"), "accommodation.line_search: input should be a valid boolean"),
-        (_with("faults.0.eta", 1.5), "faults[0].eta: input should be less than or equal to 1 (got 1.5)"),
+        (
+            _with("accommodation.max_iter", 2.5),
+            "accommodation.max_iter: input should be a valid integer",
+        ),
+        (
+            _with("accommodation.line_search", "yes"),
+            "accommodation.line_search: input should be a valid boolean",
+        ),
+        (
+            _with("faults.0.eta", 1.5),
+            "faults[0].eta: input should be less than or equal to 1 (got 1.5)",
+        ),
         (_with("faults.0.kind", "melted"), "faults[0].kind: 'melted' is not one of"),
         (_with("faults.0.surface", "flap"), "faults[0].surface: input should be 'elevator'"),
         (_with("faults.0.time_s", 30.0), "faults[0].time_s: 30.0 is not before the end of the run"),
         (_with("faults.0.time_s", 99.0), "faults[0].time_s: 99.0 is not before the end of the run"),
         (_with("faults.0.time_s", _DELETE), "faults[0].time_s: required field is missing"),
-        (_with("faults.0", {"surface": "rudder", "kind": "stuck", "eta": 0.0, "time_s": 1.0}),
-         "faults[0].eta: unknown key (value 0.0)"),
-        (_with("faults.0", {"surface": "rudder", "kind": "hardover", "direction": 2, "time_s": 1.0}),
-         "faults[0].direction: input should be 1 or -1"),
-        (_with("faults.0", {"surface": "rudder", "kind": "stuck", "position_rad": 0.9, "time_s": 1.0}),
-         "faults[0].position_rad: 0.9 exceeds the rudder travel limit"),
-        (_with("faults", [BASE["faults"][0], BASE["faults"][0]]), "faults[1].surface: 'rudder' already has a fault"),
-        (_with("actuators.rudder.rate_limit_radps", 0.0), "actuators.rudder.rate_limit_radps: input should be greater than 0"),
+        (
+            _with("faults.0", {"surface": "rudder", "kind": "stuck", "eta": 0.0, "time_s": 1.0}),
+            "faults[0].eta: unknown key (value 0.0)",
+        ),
+        (
+            _with(
+                "faults.0", {"surface": "rudder", "kind": "hardover", "direction": 2, "time_s": 1.0}
+            ),
+            "faults[0].direction: input should be 1 or -1",
+        ),
+        (
+            _with(
+                "faults.0",
+                {"surface": "rudder", "kind": "stuck", "position_rad": 0.9, "time_s": 1.0},
+            ),
+            "faults[0].position_rad: 0.9 exceeds the rudder travel limit",
+        ),
+        (
+            _with("faults", [BASE["faults"][0], BASE["faults"][0]]),
+            "faults[1].surface: 'rudder' already has a fault",
+        ),
+        (
+            _with("actuators.rudder.rate_limit_radps", 0.0),
+            "actuators.rudder.rate_limit_radps: input should be greater than 0",
+        ),
         (_with("actuators.canard", {}), "actuators.canard: unknown key"),
         (_with("initial.beta_deg", 2.0), "initial.beta_deg: unknown key (value 2.0)"),
-        (_with("initial.phi_rad", float("nan")), "initial.phi_rad: input should be a finite number"),
-        (_with("initial.phi_rad", 2.0), "initial.phi_rad: 2.0 is outside envelope.angle_max_rad = 1.4"),
+        (
+            _with("initial.phi_rad", float("nan")),
+            "initial.phi_rad: input should be a finite number",
+        ),
+        (
+            _with("initial.phi_rad", 2.0),
+            "initial.phi_rad: 2.0 is outside envelope.angle_max_rad = 1.4",
+        ),
         (_with("initial.dU_fps", -900.0), "initial.dU_fps: -900.0 is outside envelope.dU_max_fps"),
-        (_with("reference.output", "r_radps"), "reference.output: input should be 'U_fps', 'P_radps'"),
+        (
+            _with("reference.output", "r_radps"),
+            "reference.output: input should be 'U_fps', 'P_radps'",
+        ),
         (_with("name", "../x"), "name: string should match pattern '^[A-Za-z0-9_.+-]+$'"),
-        ({k: v for k, v in BASE.items() if k != "duration_s"} | {"duraton_s": 60.0},
-         "duraton_s: unknown key (value 60.0)"),
-        (_with("reference.kind", "ramp"), "reference.kind: input should be 'constant', 'step' or 'doublet'"),
-        (_with("reference", {"kind": "step", "time_s": 40.0}), "reference.time_s: 40.0 is not before the end"),
-        (_with("output.sample_times_s", [10.0, 31.0]), "output.sample_times_s[1]: 31.0 is after the end"),
-        (_with("model.sdc_variant", "printed"), "model.sdc_variant: input should be 'consistent' or 'paper'"),
-        (_with("model.aircraft_file", "nowhere.yaml"), "model.aircraft_file: 'nowhere.yaml' does not exist"),
+        (
+            {k: v for k, v in BASE.items() if k != "duration_s"} | {"duraton_s": 60.0},
+            "duraton_s: unknown key (value 60.0)",
+        ),
+        (
+            _with("reference.kind", "ramp"),
+            "reference.kind: input should be 'constant', 'step' or 'doublet'",
+        ),
+        (
+            _with("reference", {"kind": "step", "time_s": 40.0}),
+            "reference.time_s: 40.0 is not before the end",
+        ),
+        (
+            _with("output.sample_times_s", [10.0, 31.0]),
+            "output.sample_times_s[1]: 31.0 is after the end",
+        ),
+        (
+            _with("model.sdc_variant", "printed"),
+            "model.sdc_variant: input should be 'consistent' or 'paper'",
+        ),
+        (
+            _with("model.aircraft_file", "nowhere.yaml"),
+            "model.aircraft_file: 'nowhere.yaml' does not exist",
+        ),
         (_with("duration_s", 0.001), "duration_s: 0.001 is shorter than one control period"),
         ({**BASE, "base_dir": "/"}, "base_dir: unknown key"),
         ([1, 2], "<top level>: a scenario must be a mapping, got list"),
@@ -158,12 +213,22 @@ def test_cli_bad_argument_exit_2(capsys):
     ("argv", "message"),
     [
         (["run", "{scenario}", "--out", "{file}"], "--out: '{file}' exists and is not a folder"),
-        (["run", "{scenario}", "--out", "{file}/sub"], "--out: '{file}/sub' lies under '{file}', which is a file"),
-        (["compare", "{scenario}", "--out", "{file}"], "--out: '{file}' exists and is not a folder"),
-        (["regress", "ci", "--out", "{tmp}/r", "--junit", "{file}/j.xml"],
-         "--junit: '{file}/j.xml' lies under '{file}', which is a file"),
-        (["reproduce", "--out", "{tmp}/r", "--update-doc", "{tmp}/none.md"],
-         "--update-doc: '{tmp}/none.md' is not a file"),
+        (
+            ["run", "{scenario}", "--out", "{file}/sub"],
+            "--out: '{file}/sub' lies under '{file}', which is a file",
+        ),
+        (
+            ["compare", "{scenario}", "--out", "{file}"],
+            "--out: '{file}' exists and is not a folder",
+        ),
+        (
+            ["regress", "ci", "--out", "{tmp}/r", "--junit", "{file}/j.xml"],
+            "--junit: '{file}/j.xml' lies under '{file}', which is a file",
+        ),
+        (
+            ["reproduce", "--out", "{tmp}/r", "--update-doc", "{tmp}/none.md"],
+            "--update-doc: '{tmp}/none.md' is not a file",
+        ),
     ],
 )
 def test_cli_unusable_output_paths_exit_2_before_any_work(tmp_path, capsys, argv, message):

@@ -280,7 +280,7 @@ def add_parser(sub) -> None:
     )
     p.add_argument(
         "--plants",
-        default="sdc,nonlinear,jsbsim",
+        default=None,
         help="comma-separated plants (default sdc,nonlinear,jsbsim)",
     )
     p.add_argument(
@@ -295,14 +295,21 @@ def add_parser(sub) -> None:
 
 def compare_command(args: argparse.Namespace) -> int:
     """Dispatch: modes table, a scenario comparison, or the open-loop doublets."""
-    if args.what == "modes":
-        if args.open_loop:
-            raise InputError("--open-loop: not used with 'modes'")
+    if args.what == "modes":  # JSBSim against the exact model: no plants to pick, no files
+        for given, option in (
+            (args.open_loop, "--open-loop"),
+            (args.plants, "--plants"),
+            (args.out, "--out"),
+        ):
+            if given:
+                raise InputError(f"{option}: not used with 'modes'")
         return _modes_command(args)
+    if args.json:
+        raise InputError("--json: only with 'modes' (a comparison writes comparison.json)")
     from harness.compare import compare_open_loop, compare_scenario
     from harness.scenario import load_scenario
 
-    plants = parse_plants(args.plants, minimum=2)
+    plants = parse_plants(args.plants or "sdc,nonlinear,jsbsim", minimum=2)
     if args.what is None and not args.open_loop:
         raise InputError("compare: give a scenario file, 'modes', or --open-loop")
     sc = None if args.what is None else load_scenario(Path(args.what))

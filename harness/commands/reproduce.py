@@ -34,6 +34,7 @@ def add_parser(sub) -> None:
         metavar="MD",
         help=f"paste the table into MD between {_BEGIN} and {_END}",
     )
+    p.add_argument("--quiet", action="store_true", help="no line per finished run")
     p.set_defaults(func=reproduce_command)
 
 
@@ -50,7 +51,8 @@ def reproduce_command(args: argparse.Namespace) -> int:
         text = args.update_doc.read_text()
         if _BEGIN not in text or _END not in text:
             raise InputError(f"--update-doc: {str(args.update_doc)!r} has no {_BEGIN} ... {_END}")
-    table = reproduce(args.out, plants)
+    report = None if args.quiet else (lambda line: print(line, flush=True))
+    table = reproduce(args.out, plants, report=report)
     print(f"wrote {table} and the figures in {args.out}/")
     if args.update_doc is not None:
         head, rest = text.split(_BEGIN, 1)

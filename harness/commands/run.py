@@ -55,7 +55,8 @@ def summary_lines(metrics: dict, out_dir: Path, wall_s: float) -> list[str]:
         if a["t_fault_s"] is not None:
             lines.append(
                 f"  fault at {a['t_fault_s']:.2f} s, diagnosis {a['t_diagnosis_s']}, "
-                f"first iterate {a['t_i0_s']}, t_fc {a['t_fc_s']}, iterates {a['iterations']}"
+                f"first iterate {a['t_i0_s']}, t_fc {a['t_fc_s']}, Kleinman iterations "
+                f"{a['iterations']} ({a['iterates_applied']} flown)"
             )
     from harness.outputs import OUTPUT_FILES
 
