@@ -131,3 +131,21 @@ def test_bad_suite_argument_exit_2(tmp_path, capsys):
     with pytest.raises(SystemExit) as info:
         main(["regress", "ci", "--jobs", "0"])
     assert info.value.code == 2
+
+
+def test_update_keeps_cases_within_tolerance_unless_all(suite, capsys):
+    assert _regress(suite, "--update") == 0
+    base = suite.parent / "baselines" / "mini" / "b.metrics.json"
+    doc = json.loads(base.read_text())
+    doc["metadata"]["date"] = "recorded earlier"
+    base.write_text(json.dumps(doc))
+    kept = base.read_bytes()
+    capsys.readouterr()
+    assert _regress(suite, "--update") == 0
+    assert "0 of 2 cases rewritten" in capsys.readouterr().out
+    assert base.read_bytes() == kept  # within tolerance: the file is not touched
+    assert _regress(suite, "--update", "--all") == 0
+    assert "2 of 2 cases rewritten" in capsys.readouterr().out
+    assert json.loads(base.read_text())["metadata"]["date"] != "recorded earlier"
+    assert _regress(suite, "--all") == 2
+    assert "--all: only with --update" in capsys.readouterr().err

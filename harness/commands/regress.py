@@ -1,4 +1,4 @@
-"""``ftcsim regress SUITE [--update] [--jobs N] [--out DIR] [--junit FILE]``.
+"""``ftcsim regress SUITE [--update [--all]] [--jobs N] [--out DIR] [--junit FILE]``.
 
 Runs every case of a suite, compares with the stored baselines and writes a report (Markdown and
 JSON), optionally JUnit XML, and for each failing case its obtained files beside an overlay plot of
@@ -16,6 +16,7 @@ from dataclasses import asdict
 from pathlib import Path
 
 from harness.commands import check_out_dir, check_out_file, int_at_least
+from harness.errors import InputError
 
 __all__ = ["add_parser", "regress_command"]
 
@@ -24,7 +25,14 @@ def add_parser(sub) -> None:
     """Register the ``regress`` sub-command."""
     p = sub.add_parser("regress", help="run a regression suite against stored baselines")
     p.add_argument("suite", help="suite name (scenarios/suites/NAME.yaml) or path")
-    p.add_argument("--update", action="store_true", help="rewrite the baselines, print changes")
+    p.add_argument(
+        "--update",
+        action="store_true",
+        help="rewrite the baselines of cases that fail (or have none), print what changed",
+    )
+    p.add_argument(
+        "--all", action="store_true", help="with --update: rewrite every case's baselines"
+    )
     p.add_argument("--jobs", type=int_at_least(1), default=1, help="worker processes (default 1)")
     p.add_argument(
         "--out", type=Path, default=None, help="report folder (default runs/regress-SUITE)"
@@ -213,6 +221,8 @@ def regress_command(args: argparse.Namespace) -> int:
     out_dir = args.out or Path("runs") / f"regress-{suite.name}"
     now = environment_metadata()
     root = args.baselines or BASELINE_ROOT
+    if args.all and not args.update:
+        raise InputError("--all: only with --update")
     if args.update:
         check_out_dir(root, "--baselines")
     else:
@@ -223,10 +233,17 @@ def regress_command(args: argparse.Namespace) -> int:
     obtained = run_suite(suite, suite_path, jobs=args.jobs, progress=not args.quiet)
     total = time.perf_counter() - t0
     if args.update:
+        # cases within tolerance keep their files: a re-record shows only real changes in git
         changes: list[str] = []
+        rewritten = 0
         for case, obt in zip(suite.cases, obtained, strict=True):
-            changes += update_baseline(suite, case, obt, now, root)
-        print(f"updated baselines of suite {suite.name} ({len(suite.cases)} cases, {total:.1f} s)")
+            if args.all or not compare_case(suite, case, obt, now, root).passed:
+                changes += update_baseline(suite, case, obt, now, root) or [f"  {case.id}: same"]
+                rewritten += 1
+        print(
+            f"updated baselines of suite {suite.name}: {rewritten} of {len(suite.cases)} cases "
+            f"rewritten ({total:.1f} s)" + ("" if args.all else "; the rest are within tolerance")
+        )
         print("\n".join(changes) if changes else "  nothing changed")
         return 0
     outcomes = [
