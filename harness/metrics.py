@@ -41,6 +41,9 @@ _PEAK_SIGNALS = {
 }
 
 
+_SURFACE_COLUMNS = ("de_rad", "da_rad", "dr_rad", "de_cmd_rad", "da_cmd_rad", "dr_cmd_rad")
+
+
 def _num(v: float) -> float | None:
     """JSON-safe float: NaN/inf become None."""
     v = float(v)
@@ -62,16 +65,39 @@ def _kleinman_iterations(events: list[dict]) -> int | None:
     return None
 
 
+def _peak(sig: np.ndarray, t: np.ndarray) -> dict:
+    k = int(np.argmax(np.abs(sig)))
+    return {"value": _num(sig[k]), "time_s": _num(t[k])}
+
+
+def _surface_factors(result: RunResult, t: np.ndarray) -> list[np.ndarray]:
+    """Per surface, the effectiveness its command has at each time: 1, then η or 0 after a fault."""
+    factors = [np.ones_like(t) for _ in range(3)]
+    for f in result.scenario.fault_specs():
+        i = ("elevator", "aileron", "rudder").index(f.surface)
+        # a lost surface's command moves nothing; stuck, floating, hard-over ones ignore it
+        factors[i] = np.where(t >= f.time_s - 1e-9, f.eta if f.kind == "loss" else 0.0, 1.0)
+    return factors
+
+
 def compute_metrics(result: RunResult) -> dict:
     """Compute the run's metrics.
 
     ``steady_error`` follows eq (28)/(31): |U − U0| and the signed means of p, q, r over the last
-    ``output.steady_window_s`` seconds (5 s by default); ``steady_surfaces_rad`` follows eq (29):
-    the mean actual surface positions over the same window. ``peaks`` hold the largest deviation
-    from trim of each signal and its time; ``samples`` the states at ``output.sample_times_s``;
-    ``accommodation`` the event times (fault, diagnosis, first iterate t_i0, convergence t_fc);
-    ``post_fault`` the peaks, integral squared errors (tracking error of y, and φ, β) and the
-    quadratic cost J of eq (17) with the scenario's weights, from the fault on.
+    ``output.steady_window_s`` seconds (5 s by default), measured from trim as the paper does;
+    ``steady_tracking_error`` is the signed mean of y − z over the same window (the error against
+    the reference, which differs from trim when a step is demanded); ``steady_surfaces_rad``
+    follows eq (29): the mean actual surface positions over the same window. ``peaks`` hold the
+    largest deviation from trim of each signal and its time; ``samples`` the states at
+    ``output.sample_times_s``; ``accommodation`` the event times (fault, diagnosis, first iterate
+    t_i0, convergence t_fc); ``post_fault`` the peaks, integral squared errors (tracking error of
+    y, and φ, β) and the quadratic cost J of eq (17) with the scenario's weights, from the fault
+    on. ``cost_J`` charges each command by the effect it has (η·u: a lost, stuck, floating or
+    hard-over surface's command costs nothing, as in the faulty system's own cost);
+    ``cost_J_commanded`` charges every command, ``cost_J_tracking`` is the eᵀQe part alone.
+
+    Rows with a non-finite state, surface or command (the last row of a run that ended on a NaN)
+    are left out of every statistic; ``t_end_s`` is still the run's last time.
 
     Parameters
     ----------
@@ -95,6 +121,12 @@ def compute_metrics(result: RunResult) -> dict:
         "reason": result.reason,
         "t_end_s": _num(t[-1]) if len(t) else 0.0,
     }
+    finite = np.ones(len(t), dtype=bool)
+    for name in (*STATE_COLUMNS, *_SURFACE_COLUMNS):
+        finite &= np.isfinite(cols[name])
+    if not finite.all():
+        cols = {k: v[finite] for k, v in cols.items()}
+        t = cols["t_s"]
     if len(t) == 0:
         return out
     window = sc.output.steady_window_s
@@ -108,17 +140,16 @@ def compute_metrics(result: RunResult) -> dict:
         "q_radps": _num(np.mean(cols["Q_radps"][mask])),
         "r_radps": _num(np.mean(cols["R_radps"][mask])),
     }
+    out["steady_tracking_error"] = {
+        y: _num(np.mean((cols[y] - cols["z_" + y])[mask]))
+        for y in ("U_fps", "P_radps", "Q_radps", "R_radps")
+    }
     out["steady_surfaces_rad"] = {
         "elevator": _num(np.mean(cols["de_rad"][mask])),
         "aileron": _num(np.mean(cols["da_rad"][mask])),
         "rudder": _num(np.mean(cols["dr_rad"][mask])),
     }
-    peaks = {}
-    for name in _PEAK_SIGNALS:
-        sig = dU if name == "U_fps" else cols[name]
-        k = int(np.argmax(np.abs(sig)))
-        peaks[name] = {"value": _num(sig[k]), "time_s": _num(t[k])}
-    out["peaks"] = peaks
+    out["peaks"] = {name: _peak(dU if name == "U_fps" else cols[name], t) for name in _PEAK_SIGNALS}
     t_fault = _event_time(result.events, "fault_injected")
     if t_fault is not None:
         # after the fault: what an FTC comparison looks at (peaks and integral squared errors)
@@ -126,9 +157,7 @@ def compute_metrics(result: RunResult) -> dict:
         ta = t[after]
         post = {"from_s": _num(t_fault), "peaks": {}, "ise": {}}
         for name in _PEAK_SIGNALS:
-            sig = (dU if name == "U_fps" else cols[name])[after]
-            k = int(np.argmax(np.abs(sig)))
-            post["peaks"][name] = {"value": _num(sig[k]), "time_s": _num(ta[k])}
+            post["peaks"][name] = _peak((dU if name == "U_fps" else cols[name])[after], ta)
         for name, ref in (
             ("U_fps", "z_U_fps"),
             ("P_radps", "z_P_radps"),
@@ -140,14 +169,21 @@ def compute_metrics(result: RunResult) -> dict:
         # the cost the law minimises (eq 17), with the scenario's own weights, from the fault on
         q_w = sc.controller.Q_outputs
         r_w = sc.controller.R
-        integrand = sum(
+        tracking = sum(
             q_w[j] * (cols[y] - cols["z_" + y])[after] ** 2
             for j, y in enumerate(("U_fps", "P_radps", "Q_radps", "R_radps"))
-        ) + sum(
-            r_w[j] * cols[c][after] ** 2
-            for j, c in enumerate(("de_cmd_rad", "da_cmd_rad", "dr_cmd_rad"))
         )
-        post["cost_J"] = _num(np.trapezoid(integrand, ta)) if len(ta) > 1 else 0.0
+        cmds = [cols[c][after] for c in ("de_cmd_rad", "da_cmd_rad", "dr_cmd_rad")]
+        eff = [f[after] for f in _surface_factors(result, t)]
+        commanded = sum(r_w[j] * cmds[j] ** 2 for j in range(3))
+        effective = sum(r_w[j] * (eff[j] * cmds[j]) ** 2 for j in range(3))
+
+        def integral(y: np.ndarray) -> float | None:
+            return _num(np.trapezoid(y, ta)) if len(ta) > 1 else 0.0
+
+        post["cost_J"] = integral(tracking + effective)
+        post["cost_J_commanded"] = integral(tracking + commanded)
+        post["cost_J_tracking"] = integral(tracking)
         for name in ("phi_rad", "beta_rad"):
             post["ise"][name] = (
                 _num(np.trapezoid(cols[name][after] ** 2, ta)) if len(ta) > 1 else 0.0
@@ -166,7 +202,8 @@ def compute_metrics(result: RunResult) -> dict:
             }
     out["samples"] = samples
     events = result.events
-    iterates = [ev for ev in events if ev["kind"] == "iterate"]
+    # an iterate whose loop is not Hurwitz is logged but never flown (the law fails over)
+    iterates = [ev for ev in events if ev["kind"] == "iterate" and ev.get("hurwitz", True)]
     out["accommodation"] = {
         "t_fault_s": _event_time(events, "fault_injected"),
         "t_diagnosis_s": _event_time(events, "diagnosis"),

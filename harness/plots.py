@@ -46,7 +46,7 @@ def mark_events(ax, events: list[dict]) -> None:
     """Draw vertical lines at the fault, diagnosis, iterate and convergence instants."""
     for ev in events:
         style = _EVENT_STYLE.get(ev["kind"])
-        if style is None:
+        if style is None or not ev.get("hurwitz", True):  # a rejected iterate was never flown
             continue
         color, ls, label = style
         lw = 1.6 if ev["kind"] in ("diverged", "failed") else 1.0

@@ -205,8 +205,26 @@ def execute_case(suite_path: str, case_id: str) -> dict:
     """Run one case in this process; return its obtained metrics and resampled columns.
 
     Top-level so that it can run in a worker process (JSBSim instances cannot be pickled; each
-    worker builds its own).
+    worker builds its own). A case that cannot run (a failed trim, a column or metric the run
+    does not have) returns its error instead: the other cases still run and are reported.
     """
+    try:
+        return _execute_case(suite_path, case_id)
+    except Exception as exc:  # reported per case, in the report and the JUnit file
+        return {
+            "case": case_id,
+            "error": f"{type(exc).__name__}: {exc}",
+            "metrics": {},
+            "columns": {},
+            "wall_s": 0.0,
+            "status": "error",
+        }
+
+
+_ABSENT = object()
+
+
+def _execute_case(suite_path: str, case_id: str) -> dict:
     from harness.metrics import compute_metrics, metric_at
     from harness.runner import run_scenario
 
@@ -232,7 +250,10 @@ def execute_case(suite_path: str, case_id: str) -> dict:
         columns[item.name] = res.tolist()
     obtained_metrics = {}
     for item in case.metrics:
-        obtained_metrics[item.name] = metric_at(metrics, item.name)
+        value = metric_at(metrics, item.name, _ABSENT)
+        if value is _ABSENT:  # a misspelt path would otherwise compare None with None forever
+            raise InputError(f"case {case.id}: metrics: this run has no metric {item.name!r}")
+        obtained_metrics[item.name] = value
     return {
         "case": case.id,
         "metrics": obtained_metrics,
@@ -440,11 +461,23 @@ def _versions_note(meta: dict[str, str], now: dict[str, str]) -> str:
 
 
 def compare_case(
-    suite: Suite, case: Case, obtained: dict, now: dict[str, str], root: Path = BASELINE_ROOT
+    suite: Suite,
+    case: Case,
+    obtained: dict,
+    now: dict[str, str],
+    root: Path = BASELINE_ROOT,
+    update_command: str | None = None,
 ) -> CaseOutcome:
-    """Compare a case's obtained results with its baseline files."""
+    """Compare a case's obtained results with its baseline files.
+
+    ``update_command`` is the command a missing baseline's message tells the user to run
+    (default ``ftcsim regress <suite name> --update``).
+    """
     mpath, cpath = baseline_paths(suite, case.id, root)
     out = CaseOutcome(case.id, False, obtained["wall_s"], obtained=obtained)
+    if obtained.get("error"):
+        out.error = f"case {case.id} could not run: {obtained['error']}"
+        return out
     try:
         mdoc = json.loads(mpath.read_text()) if case.metrics else {"metadata": {}, "metrics": {}}
         if case.columns:
@@ -454,7 +487,7 @@ def compare_case(
     except FileNotFoundError as exc:
         out.error = (
             f"missing baseline {_rel(Path(exc.filename))}: "
-            f"run `ftcsim regress {suite.name} --update` to record it"
+            f"run `{update_command or f'ftcsim regress {suite.name} --update'}` to record it"
         )
         return out
     except (ValueError, json.JSONDecodeError) as exc:

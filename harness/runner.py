@@ -86,14 +86,18 @@ def reference_signal(sc: Scenario, x_trim: np.ndarray):
         base.setflags(write=False)
         return lambda t: base
 
+    # edges shifted by 1e-9 s, as the fault times are: t = k·period lands a hair below k/60
+    t1 = ref.time_s - 1e-9
+    t2, t3 = t1 + ref.width_s, t1 + 2.0 * ref.width_s
+
     def z(t: float) -> np.ndarray:
         out = base.copy()
-        if ref.kind == "step" and t >= ref.time_s:
+        if ref.kind == "step" and t >= t1:
             out[idx] += ref.amplitude
         elif ref.kind == "doublet":
-            if ref.time_s <= t < ref.time_s + ref.width_s:
+            if t1 <= t < t2:
                 out[idx] += ref.amplitude
-            elif ref.time_s + ref.width_s <= t < ref.time_s + 2.0 * ref.width_s:
+            elif t2 <= t < t3:
                 out[idx] -= ref.amplitude
         return out
 

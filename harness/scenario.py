@@ -344,6 +344,14 @@ def _check_consistency(sc: Scenario) -> None:
             raise InputError(
                 f"initial.{name}: {value!r} is outside envelope.{bound} = {getattr(env, bound)!r}"
             )
+    if sc.reference.kind != "constant" and sc.reference.output in ("P_radps", "Q_radps"):
+        # a held p or q is no equilibrium (φ̇ ≈ p, θ̇ ≈ q): the steady-state feed-forward of
+        # eq (23) gives those columns of K_z zero gain (about 1e-30), so the demand would do nothing
+        raise InputError(
+            f"reference.output: {sc.reference.output!r} cannot be tracked as a step or doublet "
+            "(a held roll or pitch rate is no equilibrium; the feed-forward gain is zero); "
+            "use 'U_fps' or 'R_radps'"
+        )
     if sc.reference.kind != "constant" and sc.reference.time_s >= sc.duration_s:
         raise InputError(
             f"reference.time_s: {sc.reference.time_s!r} is not before the end of the run "

@@ -149,3 +149,23 @@ def test_update_keeps_cases_within_tolerance_unless_all(suite, capsys):
     assert json.loads(base.read_text())["metadata"]["date"] != "recorded earlier"
     assert _regress(suite, "--all") == 2
     assert "--all: only with --update" in capsys.readouterr().err
+
+
+def test_a_case_that_cannot_run_is_reported_and_the_others_still_run(suite, capsys):
+    assert _regress(suite, "--update") == 0
+    doc = yaml.safe_load(suite.read_text())
+    doc["cases"].append({"id": "typo", "scenario": "a.yaml", "metrics": ["steady_eror.U_fps"]})
+    doc["cases"].append({"id": "nocol", "scenario": "b.yaml", "columns": ["phi_deg"]})
+    suite.write_text(yaml.safe_dump(doc))
+    capsys.readouterr()
+    rep, junit = suite.parent / "rep", suite.parent / "j.xml"
+    assert _regress(suite, "--out", str(rep), "--junit", str(junit)) == 1
+    out = capsys.readouterr().out
+    assert "this run has no metric 'steady_eror.U_fps'" in out  # not None == None, a pass
+    assert "no recorded column 'phi_deg'" in out
+    assert "2 passed, 2 failed" in out
+    root = ET.parse(junit).getroot()
+    assert root.get("errors") == "2" and root.get("failures") == "0"
+    assert json.loads((rep / "report.json").read_text())["passed"] is False
+    assert _regress(suite, "--update") == 1  # nothing recorded for them, and it says so
+    assert "typo: NOT recorded" in capsys.readouterr().out

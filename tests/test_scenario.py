@@ -141,6 +141,10 @@ def test_defaults_and_derived_views():
             _with("reference.output", "r_radps"),
             "reference.output: input should be 'U_fps', 'P_radps'",
         ),
+        (
+            _with("reference", {"kind": "step", "output": "P_radps", "time_s": 1.0}),
+            "reference.output: 'P_radps' cannot be tracked as a step or doublet",
+        ),
         (_with("name", "../x"), "name: string should match pattern '^[A-Za-z0-9_.+-]+$'"),
         (
             {k: v for k, v in BASE.items() if k != "duration_s"} | {"duraton_s": 60.0},

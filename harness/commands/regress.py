@@ -129,14 +129,19 @@ def _json_item(r) -> dict:
     return d
 
 
+def _could_not_run(o) -> bool:
+    return bool(o.obtained and o.obtained.get("error"))
+
+
 def _write_junit(outcomes, suite, path: Path, total_wall: float) -> None:
     failed = [o for o in outcomes if not o.passed]
+    errors = [o for o in failed if _could_not_run(o)]
     ts = ET.Element(
         "testsuite",
         name=f"ftcsim.regress.{suite.name}",
         tests=str(len(outcomes)),
-        failures=str(len(failed)),
-        errors="0",
+        failures=str(len(failed) - len(errors)),
+        errors=str(len(errors)),
         time=f"{total_wall:.3f}",
     )
     for o in outcomes:
@@ -154,7 +159,8 @@ def _write_junit(outcomes, suite, path: Path, total_wall: float) -> None:
                 + [_item_line(r) for r in o.items if not r.passed]
                 + ([o.versions_note] if o.versions_note else [])
             )
-            ET.SubElement(tc, "failure", message=msg).text = body.strip()
+            kind = "error" if _could_not_run(o) else "failure"  # JUnit: could not run vs moved
+            ET.SubElement(tc, kind, message=msg).text = body.strip()
     path.parent.mkdir(parents=True, exist_ok=True)
     ET.ElementTree(ts).write(path, encoding="utf-8", xml_declaration=True)
 
@@ -162,6 +168,8 @@ def _write_junit(outcomes, suite, path: Path, total_wall: float) -> None:
 def _write_failing_case(o, suite, out_dir: Path, now: dict, root: Path) -> None:
     from harness.regress import baseline_paths, read_columns_csv, write_columns_csv
 
+    if _could_not_run(o):  # nothing obtained to show
+        return
     d = out_dir / o.case_id
     d.mkdir(parents=True, exist_ok=True)
     obt = o.obtained
@@ -236,7 +244,12 @@ def regress_command(args: argparse.Namespace) -> int:
         # cases within tolerance keep their files: a re-record shows only real changes in git
         changes: list[str] = []
         rewritten = 0
+        broken = [o for o in obtained if o.get("error")]
+        for o in broken:  # nothing to record from a case that could not run
+            changes.append(f"  {o['case']}: NOT recorded, the case could not run: {o['error']}")
         for case, obt in zip(suite.cases, obtained, strict=True):
+            if obt.get("error"):
+                continue
             if args.all or not compare_case(suite, case, obt, now, root).passed:
                 changes += update_baseline(suite, case, obt, now, root) or [f"  {case.id}: same"]
                 rewritten += 1
@@ -245,9 +258,14 @@ def regress_command(args: argparse.Namespace) -> int:
             f"rewritten ({total:.1f} s)" + ("" if args.all else "; the rest are within tolerance")
         )
         print("\n".join(changes) if changes else "  nothing changed")
-        return 0
+        return 1 if broken else 0
+    update = f"ftcsim regress {args.suite}"
+    if args.baselines is not None:
+        update += f" --baselines {args.baselines}"
+    update += " --update"
     outcomes = [
-        compare_case(suite, c, o, now, root) for c, o in zip(suite.cases, obtained, strict=True)
+        compare_case(suite, c, o, now, root, update_command=update)
+        for c, o in zip(suite.cases, obtained, strict=True)
     ]
     out_dir.mkdir(parents=True, exist_ok=True)
     _write_report(outcomes, suite, out_dir, now, total)

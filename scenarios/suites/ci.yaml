@@ -11,7 +11,7 @@ cases:
     plant: sdc
     metrics: &steady
       - status
-      - steady_U_fps
+      - {name: steady_U_fps, atol: 1.0e-6, rtol: 0.0}
       - steady_error.U_fps
       - {name: steady_error.p_radps, atol: 1.0e-8}
       - {name: steady_error.q_radps, atol: 1.0e-8}
@@ -22,7 +22,7 @@ cases:
       - accommodation.t_fc_s
       - accommodation.iterations
     columns: &histories
-      - {name: U_fps, atol: 1.0e-4}
+      - {name: U_fps, atol: 1.0e-4, rtol: 0.0}  # rtol on an absolute 824 ft/s would give 8e-3
       - P_radps
       - Q_radps
       - R_radps
@@ -46,6 +46,7 @@ cases:
       - {name: post_fault.ise.P_radps, atol: 1.0e-10}
       - {name: post_fault.ise.R_radps, atol: 1.0e-10}
       - {name: post_fault.peaks.phi_rad.value, atol: 1.0e-8}
+      - {name: post_fault.cost_J, atol: 1.0e-9}
       - accommodation.t_fc_s
       - accommodation.iterations
     columns: *histories

@@ -9,7 +9,7 @@ column_tolerance: {atol: 1.0e-6, rtol: 1.0e-5}
 defaults:
   metrics:
     - status
-    - steady_U_fps
+    - {name: steady_U_fps, atol: 1.0e-6, rtol: 0.0}
     - steady_error.U_fps
     - {name: steady_error.p_radps, atol: 1.0e-8}
     - {name: steady_error.q_radps, atol: 1.0e-8}
@@ -21,7 +21,7 @@ defaults:
     - accommodation.t_fc_s
     - accommodation.iterations
   columns:
-    - {name: U_fps, atol: 1.0e-4}
+    - {name: U_fps, atol: 1.0e-4, rtol: 0.0}  # rtol on an absolute 824 ft/s would give 8e-3
     - P_radps
     - Q_radps
     - R_radps
@@ -130,6 +130,13 @@ cases:
     plant: nonlinear
   - id: faults-aileron-half-jsbsim
     scenario: ../faults/aileron-half.yaml
+    plant: jsbsim
+  - id: faults-stuck-rudder-hard-nonlinear
+    # the ailerons ride their 0.35 rad stop for 1.3 s: travel limits with histories compared
+    scenario: ../faults/stuck-rudder-hard.yaml
+    plant: nonlinear
+  - id: faults-stuck-rudder-hard-jsbsim
+    scenario: ../faults/stuck-rudder-hard.yaml
     plant: jsbsim
   - id: faults-elevator-hardover-nonlinear
     scenario: ../faults/elevator-hardover.yaml
