@@ -117,15 +117,20 @@ _PAPER_KEYS = {"healthy": "healthy", "faulty-nominal": "faulty_nominal", "npa": 
 
 
 def _comparison_rows(folder: str, cols: list[Column], metrics: dict) -> list[str]:
-    """Post-fault comparison of the strategies: the cost J (eq 17) with t_fc, then ∫φ² dt."""
+    """Post-fault comparison of the strategies: J (eq 17) with t_fc, its tracking part, ∫φ² dt."""
     lines: list[str] = []
     for title, getter in (
         (
-            "cost J from the fault on (eq 17, the scenario's weights); t_fc in brackets",
+            "cost J from the fault on (eq 17, the scenario's weights; the lost rudder's commands "
+            "cost nothing); t_fc in brackets",
             lambda m: (
                 f"{_f(metric_at(m, 'post_fault.cost_J'))} "
                 f"({_f(metric_at(m, 'accommodation.t_fc_s'))})"
             ),
+        ),
+        (
+            "its tracking part ∫ eᵀQe dt, e = z − y",
+            lambda m: _f(metric_at(m, "post_fault.cost_J_tracking")),
         ),
         ("∫φ² dt from the fault on (rad² s)", lambda m: _f(metric_at(m, "post_fault.ise.phi_rad"))),
     ):

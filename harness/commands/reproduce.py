@@ -55,6 +55,10 @@ def reproduce_command(args: argparse.Namespace) -> int:
     table = reproduce(args.out, plants, report=report)
     print(f"wrote {table} and the figures in {args.out}/")
     if args.update_doc is not None:
+        # read again: the runs take minutes, and the text around the table may have been edited
+        text = args.update_doc.read_text()
+        if _BEGIN not in text or _END not in text:
+            raise InputError(f"--update-doc: {str(args.update_doc)!r} lost its {_BEGIN} markers")
         head, rest = text.split(_BEGIN, 1)
         _, tail = rest.split(_END, 1)
         args.update_doc.write_text(head + _BEGIN + "\n" + table.read_text() + "\n" + _END + tail)
