@@ -344,6 +344,11 @@ def _check_consistency(sc: Scenario) -> None:
             raise InputError(
                 f"initial.{name}: {value!r} is outside envelope.{bound} = {getattr(env, bound)!r}"
             )
+    if sc.reference.kind != "constant" and sc.reference.amplitude == 0.0:
+        raise InputError(
+            f"reference.amplitude: 0.0 with kind {sc.reference.kind!r} demands nothing "
+            "(give the amplitude in the output's unit, or use kind 'constant')"
+        )
     if sc.reference.kind != "constant" and sc.reference.output in ("P_radps", "Q_radps"):
         # a held p or q is no equilibrium (φ̇ ≈ p, θ̇ ≈ q): the steady-state feed-forward of
         # eq (23) gives those columns of K_z zero gain (about 1e-30), so the demand would do nothing

@@ -142,7 +142,9 @@ def test_defaults_and_derived_views():
             "reference.output: input should be 'U_fps', 'P_radps'",
         ),
         (
-            _with("reference", {"kind": "step", "output": "P_radps", "time_s": 1.0}),
+            _with(
+                "reference", {"kind": "step", "output": "P_radps", "time_s": 1.0, "amplitude": 0.01}
+            ),
             "reference.output: 'P_radps' cannot be tracked as a step or doublet",
         ),
         (_with("name", "../x"), "name: string should match pattern '^[A-Za-z0-9_.+-]+$'"),
@@ -155,8 +157,12 @@ def test_defaults_and_derived_views():
             "reference.kind: input should be 'constant', 'step' or 'doublet'",
         ),
         (
-            _with("reference", {"kind": "step", "time_s": 40.0}),
+            _with("reference", {"kind": "step", "time_s": 40.0, "amplitude": 1.0}),
             "reference.time_s: 40.0 is not before the end",
+        ),
+        (
+            _with("reference", {"kind": "step", "time_s": 4.0}),
+            "reference.amplitude: 0.0 with kind 'step' demands nothing",
         ),
         (
             _with("output.sample_times_s", [10.0, 31.0]),
