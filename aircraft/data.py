@@ -13,8 +13,9 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import Any
 
-import yaml
 from pydantic import BaseModel, ConfigDict, StrictFloat, StrictInt, ValidationError
+
+from aircraft.yaml_file import YamlFileError, load_yaml_file, short_repr
 
 __all__ = ["DataFileError", "AircraftData", "load_aircraft_data", "DEFAULT_DC8_FILE"]
 
@@ -117,6 +118,34 @@ _POSITIVE = (
     "mass.Izz_slugft2",
 )
 
+# Generous bounds on what an aircraft in the atmosphere can be: outside them a value is a typo or
+# a unit slip, and the derived dimensional derivatives would overflow or divide by ~zero.
+_RANGES = {
+    "flight_condition.altitude_ft": (-2_000.0, 150_000.0),
+    "flight_condition.mach": (0.0, 10.0),
+    "flight_condition.true_airspeed_fps": (10.0, 10_000.0),
+    "flight_condition.dynamic_pressure_psf": (0.0, 20_000.0),
+    "flight_condition.theta0_rad": (-1.5708, 1.5708),
+    "flight_condition.cg_fraction_mac": (-2.0, 3.0),
+    "geometry.wing_area_sqft": (0.1, 1e5),
+    "geometry.span_ft": (0.1, 2_000.0),
+    "geometry.mean_aerodynamic_chord_ft": (0.01, 500.0),
+    "mass.weight_lbf": (0.1, 1e7),
+    "mass.g_fps2": (1.0, 100.0),
+    "mass.Ixx_slugft2": (0.0, 1e12),
+    "mass.Iyy_slugft2": (0.0, 1e12),
+    "mass.Izz_slugft2": (0.0, 1e12),
+    "mass.Ixz_slugft2": (-1e12, 1e12),
+}
+_MAX_ABS_COEFFICIENT = 1e4  # nondimensional derivatives per rad (|Cm_q| of a transport is ~30)
+
+
+def _as_float(value, where: str, path: Path) -> float:
+    try:
+        return float(value)
+    except OverflowError:  # an integer of hundreds of digits
+        raise DataFileError(f"{path}: field '{where}' is too large: {short_repr(value)}") from None
+
 
 @dataclass(frozen=True)
 class AircraftData:
@@ -153,7 +182,7 @@ def _one_line(exc: ValidationError, path: Path, raw: Any) -> str:
         return f"{path}: missing field '{loc}'"
     if kind == "extra_forbidden":
         return f"{path}: unknown field '{loc}'"
-    return f"{path}: field '{loc}' has invalid value {err.get('input')!r}: {err['msg']}"
+    return f"{path}: field '{loc}' has invalid value {short_repr(err.get('input'))}: {err['msg']}"
 
 
 def load_aircraft_data(path: str | Path = DEFAULT_DC8_FILE) -> AircraftData:
@@ -177,15 +206,9 @@ def load_aircraft_data(path: str | Path = DEFAULT_DC8_FILE) -> AircraftData:
     """
     path = Path(path)
     try:
-        text = path.read_text()
-    except OSError as exc:
-        raise DataFileError(f"{path}: cannot read aircraft data file ({exc.strerror})") from None
-    try:
-        raw = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        line = getattr(getattr(exc, "problem_mark", None), "line", None)
-        where = f" at line {line + 1}" if line is not None else ""
-        raise DataFileError(f"{path}: not valid YAML{where}") from None
+        raw = load_yaml_file(path, "aircraft data file")
+    except YamlFileError as exc:
+        raise DataFileError(f"{path}: {exc}") from None
     if not isinstance(raw, dict):
         raise DataFileError(f"{path}: top level must be a mapping, got {type(raw).__name__}")
     try:
@@ -193,9 +216,10 @@ def load_aircraft_data(path: str | Path = DEFAULT_DC8_FILE) -> AircraftData:
     except ValidationError as exc:
         raise DataFileError(_one_line(exc, path, raw)) from None
 
+    names = ("flight_condition", "geometry", "mass", "longitudinal", "lateral_directional")
     sections = {
-        name: {k: float(v) for k, v in getattr(parsed, name).model_dump().items()}
-        for name in ("flight_condition", "geometry", "mass", "longitudinal", "lateral_directional")
+        name: {k: _as_float(v, f"{name}.{k}", path) for k, v in dict(getattr(parsed, name)).items()}
+        for name in names
     }
     for name, values in sections.items():
         for key, value in values.items():
@@ -205,6 +229,19 @@ def load_aircraft_data(path: str | Path = DEFAULT_DC8_FILE) -> AircraftData:
         sec, key = dotted.split(".")
         if sections[sec][key] <= 0.0:
             raise DataFileError(f"{path}: field '{dotted}' must be > 0, got {sections[sec][key]!r}")
+    for dotted, (lo, hi) in _RANGES.items():
+        sec, key = dotted.split(".")
+        if not lo <= sections[sec][key] <= hi:
+            raise DataFileError(
+                f"{path}: field '{dotted}' = {sections[sec][key]!r} is outside [{lo:g}, {hi:g}]"
+            )
+    for sec in ("longitudinal", "lateral_directional"):
+        for key, value in sections[sec].items():
+            if abs(value) > _MAX_ABS_COEFFICIENT:
+                raise DataFileError(
+                    f"{path}: field '{sec}.{key}' = {value!r} exceeds {_MAX_ABS_COEFFICIENT:g} "
+                    "in magnitude (a nondimensional derivative)"
+                )
     m = sections["mass"]
     # The roll/yaw inertia matrix must be positive definite, or Ṗ, Ṙ cannot be solved for.
     if m["Ixz_slugft2"] ** 2 >= m["Ixx_slugft2"] * m["Izz_slugft2"]:

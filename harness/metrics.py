@@ -131,6 +131,7 @@ def compute_metrics(result: RunResult) -> dict:
         return out
     window = sc.output.steady_window_s
     mask = t >= t[-1] - window + 1e-9
+    mask[-1] = True  # at least the last sample, whatever the window
     dU = cols["U_fps"] - U0
     out["steady_window_s"] = [_num(t[mask][0]), _num(t[-1])]
     out["steady_U_fps"] = _num(np.mean(cols["U_fps"][mask]))

@@ -25,9 +25,9 @@ from pathlib import Path
 from typing import Annotated, Any
 
 import numpy as np
-import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
+from aircraft.yaml_file import YamlFileError, load_yaml_file
 from harness.errors import InputError
 from harness.scenario import _first_error_line, load_scenario, with_plant
 
@@ -97,7 +97,7 @@ class Suite(_Strict):
 
     name: Annotated[str, Field(pattern=r"^[A-Za-z0-9_.+-]+$")]
     description: str = ""
-    grid_dt_s: Annotated[float, Field(gt=0.0)] = 0.5
+    grid_dt_s: Annotated[float, Field(ge=1e-3)] = 0.5  # a finer grid only bloats the files
     metric_tolerance: Tolerance = Tolerance(atol=1e-9, rtol=1e-6)
     column_tolerance: Tolerance = Tolerance(atol=1e-6, rtol=1e-5)
     defaults: DefaultItems = DefaultItems()
@@ -162,11 +162,9 @@ def load_suite(name_or_path: str | Path) -> Suite:
     """
     path = resolve_suite_path(name_or_path)
     try:
-        raw = yaml.safe_load(path.read_text())
-    except OSError as exc:
-        raise InputError(f"{path}: cannot read suite file ({exc.strerror})") from None
-    except yaml.YAMLError:
-        raise InputError(f"{path}: not valid YAML") from None
+        raw = load_yaml_file(path, "suite file")
+    except YamlFileError as exc:
+        raise InputError(f"{path}: {exc}") from None
     if not isinstance(raw, dict):
         raise InputError(f"{path}: <top level>: a suite must be a mapping")
     if "base_dir" in raw:

@@ -18,9 +18,9 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
-import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
+from aircraft.yaml_file import YamlFileError, load_yaml_file, short_repr
 from harness.errors import InputError
 from harness.specs import SURFACES, ActuatorSpec, FaultSpec
 
@@ -123,6 +123,14 @@ class HardoverFault(_FaultBase):
     kind: Literal["hardover"]
     direction: Literal[1, -1] = 1
 
+    @field_validator("direction", mode="before")
+    @classmethod
+    def _integer_direction(cls, v: Any) -> Any:
+        # True == 1 and 1.0 == 1 in Python: without this both would pass as the integer 1
+        if isinstance(v, bool) or not isinstance(v, int):
+            raise ValueError(f"direction must be the integer 1 or -1, got {v!r}")
+        return v
+
 
 _Fault = Annotated[
     LossFault | StuckFault | FloatingFault | HardoverFault, Field(discriminator="kind")
@@ -132,9 +140,10 @@ _Fault = Annotated[
 class ActuatorSection(_Strict):
     """Overrides of one surface's actuator defaults."""
 
-    position_limit_rad: _Pos | None = None
-    rate_limit_radps: _Pos | None = None
-    lag_s: _NonNeg | None = None
+    # a control surface's travel stays well inside ±90°; rates and lags of real actuators too
+    position_limit_rad: Annotated[float, Field(gt=0.0, le=1.5)] | None = None
+    rate_limit_radps: Annotated[float, Field(gt=0.0, le=20.0)] | None = None
+    lag_s: Annotated[float, Field(ge=0.0, le=10.0)] | None = None
 
 
 class ActuatorsSection(_Strict):
@@ -281,7 +290,7 @@ def _first_error_line(exc: ValidationError) -> str:
     if kind == "missing":
         return f"{path}: required field is missing"
     if kind == "extra_forbidden":
-        return f"{path}: unknown key (value {err['input']!r})"
+        return f"{path}: unknown key (value {short_repr(err['input'])})"
     if kind == "union_tag_invalid":
         tag = err.get("ctx", {}).get("tag")
         expected = err.get("ctx", {}).get("expected_tags")
@@ -290,7 +299,7 @@ def _first_error_line(exc: ValidationError) -> str:
         return f"{path}.kind: required field is missing"
     msg = err["msg"]
     msg = msg[:1].lower() + msg[1:]  # "Input should be ..." reads on after the path
-    return f"{path}: {msg} (got {err['input']!r})"
+    return f"{path}: {msg} (got {short_repr(err['input'])})"
 
 
 def _check_consistency(sc: Scenario) -> None:
@@ -340,14 +349,21 @@ def _check_consistency(sc: Scenario) -> None:
     }
     for name, bound in bound_of.items():
         value = getattr(sc.initial, name)
-        if abs(value) > getattr(env, bound):  # the run would end "diverged" at t = 0
+        if abs(value) >= getattr(env, bound):  # the run would end "diverged" at t = 0
             raise InputError(
-                f"initial.{name}: {value!r} is outside envelope.{bound} = {getattr(env, bound)!r}"
+                f"initial.{name}: {value!r} is not inside envelope.{bound} = "
+                f"{getattr(env, bound)!r}"
             )
     if sc.reference.kind != "constant" and sc.reference.amplitude == 0.0:
         raise InputError(
             f"reference.amplitude: 0.0 with kind {sc.reference.kind!r} demands nothing "
             "(give the amplitude in the output's unit, or use kind 'constant')"
+        )
+    ref_bound = {"U_fps": "dU_max_fps", "R_radps": "rate_max_radps"}.get(sc.reference.output)
+    if ref_bound is not None and abs(sc.reference.amplitude) >= getattr(env, ref_bound):
+        raise InputError(
+            f"reference.amplitude: {sc.reference.amplitude!r} demands a state outside "
+            f"envelope.{ref_bound} = {getattr(env, ref_bound)!r}"
         )
     if sc.reference.kind != "constant" and sc.reference.output in ("P_radps", "Q_radps"):
         # a held p or q is no equilibrium (φ̇ ≈ p, θ̇ ≈ q): the steady-state feed-forward of
@@ -370,7 +386,15 @@ def _check_consistency(sc: Scenario) -> None:
             f"output.steady_window_s: {sc.output.steady_window_s!r} is longer than the run"
         )
     if sc.model.aircraft_file is not None and not sc.aircraft_path().is_file():
-        raise InputError(f"model.aircraft_file: {sc.model.aircraft_file!r} does not exist")
+        what = "is not a file" if sc.aircraft_path().exists() else "does not exist"
+        raise InputError(f"model.aircraft_file: {sc.model.aircraft_file!r} {what}")
+    if set(sc.name) == {"."}:  # "." or "..": the default output folder runs/<name> would escape
+        raise InputError(f"name: {sc.name!r} is not a usable name")
+    if sc.output.steady_window_s < period - 1e-9:
+        raise InputError(
+            f"output.steady_window_s: {sc.output.steady_window_s!r} is shorter than one control "
+            f"period ({period:.6g} s)"
+        )
 
 
 def parse_scenario(raw: Any, base_dir: str | Path = ".") -> Scenario:
@@ -426,15 +450,9 @@ def load_scenario(path: str | Path) -> Scenario:
     """
     path = Path(path)
     try:
-        text = path.read_text()
-    except OSError as exc:
-        raise InputError(f"{path}: cannot read scenario file ({exc.strerror})") from None
-    try:
-        raw = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f" at line {mark.line + 1}" if mark is not None else ""
-        raise InputError(f"{path}: not valid YAML{where}") from None
+        raw = load_yaml_file(path, "scenario file")
+    except YamlFileError as exc:
+        raise InputError(f"{path}: {exc}") from None
     try:
         return parse_scenario(raw, base_dir=path.parent)
     except InputError as exc:

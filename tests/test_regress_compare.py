@@ -75,7 +75,7 @@ def test_suite_rejects_bad_fields(tmp_path):
         ({**good, "cases": [good["cases"][0]] * 2}, "cases[1].id: 'a' is used twice"),
         ({**good, "cases": [{"id": "a", "scenario": "s.yaml"}]}, "compares nothing"),
         ({**good, "cases": [{**good["cases"][0], "plant": "xplane"}]}, "cases[0].plant: 'xplane'"),
-        ({**good, "grid_dt_s": -1.0}, "grid_dt_s: input should be greater than 0"),
+        ({**good, "grid_dt_s": -1.0}, "grid_dt_s: input should be greater than or equal to 0.001"),
     ]
     for raw, msg in bad_cases:
         (tmp_path / "bad.yaml").write_text(yaml.safe_dump(raw))

@@ -146,7 +146,9 @@ def test_divergence_is_a_status_and_keeps_the_record(tmp_path, capsys):
 
 
 def test_state_outside_envelope_at_start_is_diverged():
-    with pytest.raises(InputError, match=r"initial\.dU_fps: 5\.0 is outside envelope\.dU_max_fps"):
+    with pytest.raises(
+        InputError, match=r"initial\.dU_fps: 5\.0 is not inside envelope\.dU_max_fps"
+    ):
         _scenario(envelope={"dU_max_fps": 1.0})  # a scenario file cannot ask for it
     sc = _scenario()  # the runner still checks the first sample (model_copy skips validation)
     sc = sc.model_copy(update={"envelope": sc.envelope.model_copy(update={"dU_max_fps": 1.0})})

@@ -134,9 +134,12 @@ def test_defaults_and_derived_views():
         ),
         (
             _with("initial.phi_rad", 2.0),
-            "initial.phi_rad: 2.0 is outside envelope.angle_max_rad = 1.4",
+            "initial.phi_rad: 2.0 is not inside envelope.angle_max_rad = 1.4",
         ),
-        (_with("initial.dU_fps", -900.0), "initial.dU_fps: -900.0 is outside envelope.dU_max_fps"),
+        (
+            _with("initial.dU_fps", -900.0),
+            "initial.dU_fps: -900.0 is not inside envelope.dU_max_fps",
+        ),
         (
             _with("reference.output", "r_radps"),
             "reference.output: input should be 'U_fps', 'P_radps'",

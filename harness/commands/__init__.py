@@ -15,16 +15,19 @@ from harness.errors import InputError
 __all__ = ["check_out_dir", "check_out_file", "int_at_least", "parse_plants"]
 
 
-def int_at_least(minimum: int) -> Callable[[str], int]:
-    """An argparse ``type`` accepting integers ≥ ``minimum`` (errors name the value)."""
+def int_at_least(minimum: int, maximum: int | None = None) -> Callable[[str], int]:
+    """An argparse ``type`` accepting integers in [``minimum``, ``maximum``] (errors name them)."""
 
     def parse(text: str) -> int:
+        shown = text if len(text) <= 24 else text[:20] + "..."
         try:
             value = int(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"invalid integer: {text!r}") from None
+            raise argparse.ArgumentTypeError(f"invalid integer: {shown!r}") from None
         if value < minimum:
-            raise argparse.ArgumentTypeError(f"must be >= {minimum}, got {value}")
+            raise argparse.ArgumentTypeError(f"must be >= {minimum}, got {shown}")
+        if maximum is not None and value > maximum:
+            raise argparse.ArgumentTypeError(f"must be <= {maximum}, got {shown}")
         return value
 
     return parse

@@ -309,7 +309,7 @@ def compare_command(args: argparse.Namespace) -> int:
     from harness.compare import compare_open_loop, compare_scenario
     from harness.scenario import load_scenario
 
-    plants = parse_plants(args.plants or "sdc,nonlinear,jsbsim", minimum=2)
+    plants = parse_plants("sdc,nonlinear,jsbsim" if args.plants is None else args.plants, minimum=2)
     if args.what is None and not args.open_loop:
         raise InputError("compare: give a scenario file, 'modes', or --open-loop")
     sc = None if args.what is None else load_scenario(Path(args.what))

@@ -52,11 +52,13 @@ def add_parser(sub) -> None:
     )
     p.add_argument(
         "--samples",
-        type=int_at_least(0),
+        type=int_at_least(0, 100_000),
         default=500,
         help="controllability: envelope samples besides trim (default 500)",
     )
-    p.add_argument("--seed", type=int_at_least(0), default=0, help="envelope sample seed")
+    p.add_argument(
+        "--seed", type=int_at_least(0, 2**32 - 1), default=0, help="envelope sample seed"
+    )
     p.set_defaults(func=model_command)
 
 

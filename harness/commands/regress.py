@@ -33,7 +33,9 @@ def add_parser(sub) -> None:
     p.add_argument(
         "--all", action="store_true", help="with --update: rewrite every case's baselines"
     )
-    p.add_argument("--jobs", type=int_at_least(1), default=1, help="worker processes (default 1)")
+    p.add_argument(
+        "--jobs", type=int_at_least(1, 64), default=1, help="worker processes (default 1)"
+    )
     p.add_argument(
         "--out", type=Path, default=None, help="report folder (default runs/regress-SUITE)"
     )

@@ -32,6 +32,11 @@ def add_parser(sub) -> None:
     p.set_defaults(func=run_command)
 
 
+def _g(v, spec: str) -> str:
+    """``format(v, spec)``, or "—" for a value a diverged run could not give (None)."""
+    return "—" if v is None else format(v, spec)
+
+
 def summary_lines(metrics: dict, out_dir: Path, wall_s: float) -> list[str]:
     """A short human summary of a run's metrics."""
     lines = [
@@ -43,13 +48,14 @@ def summary_lines(metrics: dict, out_dir: Path, wall_s: float) -> list[str]:
         e, s = metrics["steady_error"], metrics["steady_surfaces_rad"]
         w = metrics["steady_window_s"]
         lines.append(
-            f"  steady state over t = {w[0]:.1f}..{w[1]:.1f} s: U = {metrics['steady_U_fps']:.2f}"
-            f" ft/s, |U-U0| = {e['U_fps']:.3g} ft/s, p = {e['p_radps']:.3g}, q = {e['q_radps']:.3g}"
-            f", r = {e['r_radps']:.3g} rad/s"
+            f"  steady state over t = {w[0]:.1f}..{w[1]:.1f} s: U = "
+            f"{_g(metrics['steady_U_fps'], '.2f')} ft/s, |U-U0| = {_g(e['U_fps'], '.3g')} ft/s, "
+            f"p = {_g(e['p_radps'], '.3g')}, q = {_g(e['q_radps'], '.3g')}, "
+            f"r = {_g(e['r_radps'], '.3g')} rad/s"
         )
         lines.append(
-            f"  surfaces: dE = {s['elevator']:.3g}, dA = {s['aileron']:.3g},"
-            f" dR = {s['rudder']:.3g} rad"
+            f"  surfaces: dE = {_g(s['elevator'], '.3g')}, dA = {_g(s['aileron'], '.3g')},"
+            f" dR = {_g(s['rudder'], '.3g')} rad"
         )
         a = metrics["accommodation"]
         if a["t_fault_s"] is not None:
