@@ -336,6 +336,9 @@ def _check_consistency(sc: Scenario) -> None:
                     f"faults[{i}].position_rad: {f.position_rad!r} exceeds the {f.surface} travel "
                     f"limit {lim!r} rad"
                 )
+    if not any(sc.controller.Q_outputs):
+        # nothing to track: the Riccati solution is T = 0, and a relative residual is 0/0
+        raise InputError(f"controller.Q_outputs: {sc.controller.Q_outputs!r} weights no output")
     env = sc.envelope
     bound_of = {
         "dU_fps": "dU_max_fps",

@@ -67,6 +67,10 @@ def _with(path: str, value):
             _with("initial.phi_rad", 1.4),
             "initial.phi_rad: 1.4 is not inside envelope.angle_max_rad",
         ),
+        (
+            _with("controller.Q_outputs", [0, 0, 0, 0]),
+            "controller.Q_outputs: [0.0, 0.0, 0.0, 0.0] weights no output",
+        ),
     ],
 )
 def test_bad_scenario_files_exit_2_with_one_short_line(tmp_path, capsys, content, message):
