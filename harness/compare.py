@@ -123,7 +123,8 @@ def _plot_plants(
             if biggest < floor:
                 ax.set_ylim(-floor, floor)
         ax.set_ylabel(label if rc is None else "Δ" + label)
-    t_end = max(float(r.recorder.t_s[-1]) for r in results.values() if r.recorder.n)
+    ends = [float(r.recorder.t_s[-1]) for r in results.values() if r.recorder.n]
+    t_end = max(ends) if ends else 1.0  # no plant recorded a sample: an empty frame
     finish_figure(fig, axes, events, title, path, xlim=(0.0, t_end))
 
 

@@ -183,12 +183,37 @@ def load_suite(name_or_path: str | Path) -> Suite:
             if case.plant not in ("sdc", "nonlinear", "jsbsim"):
                 raise InputError(f"{path}: cases[{i}].plant: {case.plant!r} is not a plant")
             sc = with_plant(sc, case.plant)
+        known = _recorded_columns(sc.plant.type)
+        for j, item in enumerate(case.columns):
+            if item.name not in known:
+                raise InputError(
+                    f"{path}: cases[{i}].columns[{j}]: {item.name!r} is not a recorded column"
+                )
         names = [it.name for it in case.metrics] + [it.name for it in case.columns]
         if len(names) != len(set(names)):
             raise InputError(f"{path}: cases[{i}]: an item is listed twice")
         if not names:
             raise InputError(f"{path}: cases[{i}]: compares nothing (no metrics, no columns)")
     return suite
+
+
+def _recorded_columns(plant: str) -> frozenset[str]:
+    """The columns a run on ``plant`` records (``timeseries.csv``'s header)."""
+    from harness.recorder import (
+        COMMAND_COLUMNS,
+        GAIN_COLUMNS,
+        REFERENCE_COLUMNS,
+        STATE_COLUMNS,
+        SURFACE_COLUMNS,
+    )
+
+    names = {"t_s", "dalpha_rad", "beta_rad", "phase"}
+    names.update(STATE_COLUMNS, COMMAND_COLUMNS, SURFACE_COLUMNS, REFERENCE_COLUMNS, GAIN_COLUMNS)
+    if plant == "jsbsim":
+        from harness.plants.jsbsim import EXTRA_NAMES
+
+        names.update(EXTRA_NAMES)
+    return frozenset(names)
 
 
 # ---------------------------------------------------------------- running a case

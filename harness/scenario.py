@@ -180,10 +180,11 @@ class ReferenceSection(_Strict):
 class EnvelopeSection(_Strict):
     """Bounds outside which a run ends with status ``diverged``."""
 
-    dU_max_fps: _Pos = 500.0
-    VW_max_fps: _Pos = 400.0
-    rate_max_radps: _Pos = 1.5
-    angle_max_rad: _Pos = 1.4
+    # upper bounds: beyond them the "envelope" no longer bounds anything a run can survive
+    dU_max_fps: Annotated[float, Field(gt=0.0, le=5_000.0)] = 500.0
+    VW_max_fps: Annotated[float, Field(gt=0.0, le=5_000.0)] = 400.0
+    rate_max_radps: Annotated[float, Field(gt=0.0, le=10.0)] = 1.5
+    angle_max_rad: Annotated[float, Field(gt=0.0, le=3.1416)] = 1.4
 
 
 class OutputSection(_Strict):

@@ -155,17 +155,33 @@ def test_a_case_that_cannot_run_is_reported_and_the_others_still_run(suite, caps
     assert _regress(suite, "--update") == 0
     doc = yaml.safe_load(suite.read_text())
     doc["cases"].append({"id": "typo", "scenario": "a.yaml", "metrics": ["steady_eror.U_fps"]})
-    doc["cases"].append({"id": "nocol", "scenario": "b.yaml", "columns": ["phi_deg"]})
     suite.write_text(yaml.safe_dump(doc))
     capsys.readouterr()
     rep, junit = suite.parent / "rep", suite.parent / "j.xml"
     assert _regress(suite, "--out", str(rep), "--junit", str(junit)) == 1
     out = capsys.readouterr().out
     assert "this run has no metric 'steady_eror.U_fps'" in out  # not None == None, a pass
-    assert "no recorded column 'phi_deg'" in out
-    assert "2 passed, 2 failed" in out
+    assert "2 passed, 1 failed" in out
     root = ET.parse(junit).getroot()
-    assert root.get("errors") == "2" and root.get("failures") == "0"
+    assert root.get("errors") == "1" and root.get("failures") == "0"
     assert json.loads((rep / "report.json").read_text())["passed"] is False
     assert _regress(suite, "--update") == 1  # nothing recorded for them, and it says so
     assert "typo: NOT recorded" in capsys.readouterr().out
+
+
+def test_a_misspelt_column_is_bad_input_before_any_run(suite, capsys):
+    from harness.regress import _recorded_columns
+    from harness.runner import run_scenario
+    from harness.scenario import load_scenario
+
+    # the static list is what a run records
+    run = run_scenario(load_scenario(suite.parent / "a.yaml"), progress=False)
+    assert set(run.recorder.columns()) == _recorded_columns("nonlinear")
+    doc = yaml.safe_load(suite.read_text())
+    doc["cases"].append({"id": "nocol", "scenario": "b.yaml", "columns": ["phi_deg"]})
+    suite.write_text(yaml.safe_dump(doc))
+    rep = suite.parent / "rep"
+    assert _regress(suite, "--out", str(rep)) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.endswith("cases[2].columns[0]: 'phi_deg' is not a recorded column"), err
+    assert not rep.exists()

@@ -42,6 +42,7 @@ if TYPE_CHECKING:
     from aircraft.dc8 import Aircraft
 
 __all__ = [
+    "EXTRA_NAMES",
     "PLANT_DT_S",
     "JSBSimError",
     "TrimError",
@@ -81,6 +82,7 @@ _EXTRA_PROPS = {
     "mach": "velocities/mach",
     "qbar_psf": "aero/qbar-psf",
 }
+EXTRA_NAMES: tuple[str, ...] = tuple(_EXTRA_PROPS)  # the recorder's extra columns on JSBSim
 _READ = jsbsim.FGPropertyNode.get_double_value  # mapped over cached nodes: no per-node lookup
 _FAULT_MODE = {"none": 0.0, "stuck": 1.0, "floating": 2.0, "hardover": 3.0}
 _HUGE_RATE_RADPS = 1.0e9
@@ -549,7 +551,7 @@ class JSBSimPlant(Plant):
     @property
     def extra_names(self) -> tuple[str, ...]:
         """Names of :meth:`sample`'s extras (those of :meth:`extra_outputs`)."""
-        return tuple(_EXTRA_PROPS)
+        return EXTRA_NAMES
 
     def extra_outputs(self) -> dict[str, float]:
         """Altitude, body α, β, Mach and q̄ (names with units)."""
