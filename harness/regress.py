@@ -27,7 +27,7 @@ from typing import Annotated, Any
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
-from aircraft.yaml_file import YamlFileError, load_yaml_file
+from aircraft.yaml_file import YamlFileError, load_yaml_file, short_repr
 from harness.errors import InputError
 from harness.scenario import _first_error_line, load_scenario, with_plant
 
@@ -78,7 +78,7 @@ def _item(v: Any) -> Any:
 class Case(_Strict):
     """One regression case."""
 
-    id: Annotated[str, Field(pattern=r"^[A-Za-z0-9_.+-]+$")]
+    id: Annotated[str, Field(pattern=r"^[A-Za-z0-9_.+-]+$", max_length=80)]
     scenario: str  # relative to the suite file
     plant: str | None = None
     metrics: list[Item] = []
@@ -95,7 +95,7 @@ class DefaultItems(_Strict):
 class Suite(_Strict):
     """A validated suite file."""
 
-    name: Annotated[str, Field(pattern=r"^[A-Za-z0-9_.+-]+$")]
+    name: Annotated[str, Field(pattern=r"^[A-Za-z0-9_.+-]+$", max_length=80)]
     description: str = ""
     grid_dt_s: Annotated[float, Field(ge=1e-3)] = 0.5  # a finer grid only bloats the files
     metric_tolerance: Tolerance = Tolerance(atol=1e-9, rtol=1e-6)
@@ -173,12 +173,21 @@ def load_suite(name_or_path: str | Path) -> Suite:
         suite = Suite.model_validate({**_normalize_items(raw), "base_dir": str(path.parent)})
     except ValidationError as exc:
         raise InputError(f"{path}: {_first_error_line(exc)}") from None
+    if set(suite.name) == {"."}:  # the baselines go to ROOT/<name>/: "." or ".." escape it
+        raise InputError(f"{path}: name: {suite.name!r} is not a usable name")
     seen = set()
     for i, case in enumerate(suite.cases):
+        if set(case.id) == {"."}:
+            raise InputError(f"{path}: cases[{i}].id: {case.id!r} is not a usable name")
         if case.id in seen:
             raise InputError(f"{path}: cases[{i}].id: {case.id!r} is used twice")
         seen.add(case.id)
-        sc = load_scenario(suite.scenario_path(case))
+        if not case.scenario or "\0" in case.scenario:
+            raise InputError(f"{path}: cases[{i}].scenario: {short_repr(case.scenario)} is no path")
+        try:
+            sc = load_scenario(suite.scenario_path(case))
+        except InputError as exc:
+            raise InputError(f"{path}: cases[{i}].scenario: {exc}") from None
         if case.plant is not None:
             if case.plant not in ("sdc", "nonlinear", "jsbsim"):
                 raise InputError(f"{path}: cases[{i}].plant: {case.plant!r} is not a plant")
@@ -347,8 +356,13 @@ def compare_item(
     ):
         ok = obtained == expected
         return ItemResult(name, kind, ok, obtained, expected, atol, rtol, 0.0 if ok else math.inf)
-    o = np.atleast_1d(np.asarray(obtained, dtype=float))
-    e = np.atleast_1d(np.asarray(expected, dtype=float))
+    try:
+        o = np.atleast_1d(np.asarray(obtained, dtype=float))
+        e = np.atleast_1d(np.asarray(expected, dtype=float))
+    except (TypeError, ValueError):  # e.g. a baseline value that is an object, not a number
+        return ItemResult(
+            name, kind, False, obtained, expected, atol, rtol, math.inf, note="not a number"
+        )
     if o.shape != e.shape:
         return ItemResult(
             name,
@@ -514,10 +528,17 @@ def compare_case(
         )
         return out
     except (ValueError, json.JSONDecodeError) as exc:
-        out.error = f"corrupt baseline for case {case.id}: {exc}"
+        out.error = f"corrupt baseline for case {case.id}: {short_repr(str(exc))}"
         return out
-    if not isinstance(mdoc, dict) or "metrics" not in mdoc:
-        out.error = f"corrupt baseline {mpath.name}: no 'metrics' object"
+    except OSError as exc:  # a folder in its place, no permission ...
+        out.error = f"cannot read the baseline of case {case.id}: {exc.strerror} ({exc.filename})"
+        return out
+    if (
+        not isinstance(mdoc, dict)
+        or not isinstance(mdoc.get("metrics"), dict)
+        or not isinstance(mdoc.get("metadata", {}), dict)
+    ):
+        out.error = f"corrupt baseline {mpath.name}: no 'metrics' and 'metadata' objects"
         return out
     meta = mdoc.get("metadata", {}) or cmeta
     for item in case.metrics:
@@ -585,7 +606,9 @@ def update_baseline(
     if mpath.exists():
         try:
             old_m = json.loads(mpath.read_text()).get("metrics", {})
-        except (ValueError, AttributeError):
+        except (ValueError, AttributeError, OSError):
+            old_m = {}
+        if not isinstance(old_m, dict):
             old_m = {}
     for item in case.metrics:
         new = obtained["metrics"].get(item.name)
@@ -601,7 +624,7 @@ def update_baseline(
         if cpath.exists():
             try:
                 _, old_c = read_columns_csv(cpath)
-            except ValueError:
+            except (ValueError, OSError):
                 old_c = {}
         for item in case.columns:
             new = np.asarray(obtained["columns"][item.name])

@@ -15,6 +15,7 @@ travel exceeds the 0.3 rad the paper's Fig. 2 shows, so the paper's faulty case 
 
 from __future__ import annotations
 
+import itertools
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
@@ -53,7 +54,7 @@ class PlantSection(_Strict):
     """Which plant flies and its integration step."""
 
     type: Literal["sdc", "nonlinear", "jsbsim"]
-    dt_s: _Pos = PLANT_DT_S
+    dt_s: Annotated[float, Field(ge=1e-4, le=1.0)] = PLANT_DT_S  # 10 kHz .. 1 Hz
 
 
 class ModelSection(_Strict):
@@ -75,7 +76,7 @@ class ControllerSection(_Strict):
     ]
     R: Annotated[list[_Pos], Field(min_length=3, max_length=3)] = [1.0, 1.0, 1.0]
     backend: Literal["scipy", "slycot", "newton"] = "newton"
-    rate_hz: _Pos = 60.0
+    rate_hz: Annotated[float, Field(ge=0.1, le=10_000.0)] = 60.0
 
 
 class AccommodationSection(_Strict):
@@ -382,6 +383,12 @@ def _check_consistency(sc: Scenario) -> None:
             f"reference.time_s: {sc.reference.time_s!r} is not before the end of the run "
             f"(duration_s = {sc.duration_s!r})"
         )
+    times = sorted(sc.output.sample_times_s)
+    for a, b in itertools.pairwise(times):
+        if b - a < period - 1e-9:  # both would read the same recorded sample
+            raise InputError(
+                f"output.sample_times_s: {a!r} and {b!r} are closer than one control period"
+            )
     for i, t in enumerate(sc.output.sample_times_s):
         if t > sc.duration_s:
             raise InputError(f"output.sample_times_s[{i}]: {t!r} is after the end of the run")

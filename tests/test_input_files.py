@@ -143,3 +143,92 @@ def test_cli_integer_bounds_and_suite_grid(tmp_path, capsys):
     assert main(["regress", str(suite), "--out", str(tmp_path / "o"), "--quiet"]) == 2
     assert "grid_dt_s" in capsys.readouterr().err
     assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize(
+    ("change", "message"),
+    [
+        (
+            {"plant": {"type": "sdc", "dt_s": 1e-300}},
+            "plant.dt_s: input should be greater than or equal",
+        ),
+        ({"output": {"sample_times_s": [1.0, 1.0000001]}}, "closer than one control period"),
+    ],
+)
+def test_scenario_time_bounds(tmp_path, capsys, change, message):
+    path = tmp_path / "s.yaml"
+    path.write_text(yaml.safe_dump({**SCENARIO, **change}))
+    assert main(["run", str(path), "--out", str(tmp_path / "o"), "--quiet"]) == 2
+    assert message in capsys.readouterr().err
+
+
+def _suite(tmp_path, **over):
+    (tmp_path / "s.yaml").write_text(yaml.safe_dump(SCENARIO))
+    doc = {"name": "g", "cases": [{"id": "a", "scenario": "s.yaml", "metrics": ["status"]}]}
+    doc.update(over)
+    path = tmp_path / "su.yaml"
+    path.write_text(yaml.safe_dump(doc))
+    return path
+
+
+@pytest.mark.parametrize(
+    ("over", "message"),
+    [
+        ({"name": ".."}, "name: '..' is not a usable name"),
+        ({"name": "n" * 300}, "name: string should have at most 80 characters"),
+        (
+            {"cases": [{"id": "..", "scenario": "s.yaml", "metrics": ["status"]}]},
+            "cases[0].id: '..'",
+        ),
+        (
+            {"cases": [{"id": "a", "scenario": "s\0.yaml", "metrics": ["status"]}]},
+            "cases[0].scenario",
+        ),
+        (
+            {"cases": [{"id": "a", "scenario": "nope.yaml", "metrics": ["status"]}]},
+            "cases[0].scenario:",
+        ),
+    ],
+)
+def test_bad_suite_fields(tmp_path, capsys, over, message):
+    suite = _suite(tmp_path, **over)
+    argv = ["regress", str(suite), "--baselines", str(tmp_path / "bl"), "--update", "--quiet"]
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert message in err and len(err.splitlines()) == 1, err
+    assert not (tmp_path / "bl").exists()
+
+
+@pytest.mark.parametrize(
+    "corrupt",
+    [
+        lambda p: p.mkdir(parents=True),
+        lambda p: p.write_text('{"metadata": "x", "metrics": {"status": "ok"}}'),
+        lambda p: p.write_text('{"metadata": {}, "metrics": {"status": {"a": 1}}}'),
+    ],
+)
+def test_unreadable_baselines_are_a_reported_failure(tmp_path, capsys, corrupt):
+    suite = _suite(tmp_path)
+    base = tmp_path / "bl" / "g" / "a.metrics.json"
+    base.parent.mkdir(parents=True)
+    corrupt(base)
+    argv = [
+        "regress",
+        str(suite),
+        "--baselines",
+        str(tmp_path / "bl"),
+        "--out",
+        str(tmp_path / "o"),
+    ]
+    assert main([*argv, "--quiet"]) == 1
+    out = capsys.readouterr()
+    assert "Traceback" not in out.err and "FAIL  a" in out.out
+
+
+def test_run_refuses_an_output_name_taken_by_a_folder(tmp_path, capsys):
+    path = tmp_path / "s.yaml"
+    path.write_text(yaml.safe_dump(SCENARIO))
+    (tmp_path / "o" / "metrics.json").mkdir(parents=True)
+    assert main(["run", str(path), "--out", str(tmp_path / "o"), "--quiet"]) == 2
+    assert "metrics.json' is a folder" in capsys.readouterr().err
+    assert sorted(p.name for p in (tmp_path / "o").iterdir()) == ["metrics.json"]

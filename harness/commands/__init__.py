@@ -78,6 +78,9 @@ def check_out_dir(path: Path, option: str = "--out") -> None:
             raise InputError(f"{option}: {str(path)!r} exists and is not a folder")
         if not os.access(path, os.W_OK | os.X_OK):
             raise InputError(f"{option}: folder {str(path)!r} is not writable")
+        parent = path.resolve().parent
+        if not os.access(parent, os.W_OK | os.X_OK):  # a run's files are assembled beside it
+            raise InputError(f"{option}: the folder above {str(path)!r} is not writable")
         return
     _creatable(path, option)
 

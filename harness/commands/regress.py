@@ -218,6 +218,7 @@ def regress_command(args: argparse.Namespace) -> int:
     """Run the suite; exit 0 all pass, 1 any regression."""
     from harness.regress import (
         BASELINE_ROOT,
+        baseline_paths,
         compare_case,
         environment_metadata,
         load_suite,
@@ -235,6 +236,11 @@ def regress_command(args: argparse.Namespace) -> int:
         raise InputError("--all: only with --update")
     if args.update:
         check_out_dir(root, "--baselines")
+        check_out_dir(Path(root) / suite.name, "--baselines")
+        for case in suite.cases:
+            for f in baseline_paths(suite, case.id, root):
+                if f.exists():
+                    check_out_file(f, "--baselines")
     else:
         check_out_dir(out_dir)
         if args.junit is not None:

@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 
 from harness.commands import check_out_dir
+from harness.errors import InputError
 from harness.plants import PLANT_NAMES
 
 __all__ = ["add_parser", "run_command", "summary_lines"]
@@ -74,7 +75,7 @@ def summary_lines(metrics: dict, out_dir: Path, wall_s: float) -> list[str]:
 
 def run_command(args: argparse.Namespace) -> int:
     """Run the scenario; exit 0 if its status is ok, 1 if it diverged or failed."""
-    from harness.outputs import write_run
+    from harness.outputs import OUTPUT_FILES, write_run
     from harness.runner import run_scenario
     from harness.scenario import load_scenario, with_plant
 
@@ -85,6 +86,9 @@ def run_command(args: argparse.Namespace) -> int:
     if out is None:
         out = Path("runs") / (sc.name if args.plant is None else f"{sc.name}-{args.plant}")
     check_out_dir(out)
+    for name in OUTPUT_FILES:
+        if (Path(out) / name).is_dir():  # it could not be replaced: the set would be half new
+            raise InputError(f"--out: {str(Path(out) / name)!r} is a folder")
     result = run_scenario(sc, progress=not args.quiet)
     metrics = write_run(result, out, figure=False if args.no_figure else None)
     for line in summary_lines(metrics, out, result.wall_s):
