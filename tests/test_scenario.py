@@ -69,7 +69,10 @@ def test_defaults_and_derived_views():
             _with("plant.type", "xplane"),
             "plant.type: input should be 'sdc', 'nonlinear' or 'jsbsim'",
         ),
-        (_with("plant.dt_s", -0.01), "plant.dt_s: input should be greater than or equal to 0.0001 (got -0.01)"),
+        (
+            _with("plant.dt_s", -0.01),
+            "plant.dt_s: input should be greater than or equal to 0.0001 (got -0.01)",
+        ),
         (_with("plant.dt_s", "0.01"), "plant.dt_s: input should be a valid number (got '0.01')"),
         (_with("duration_s", _DELETE), "duration_s: required field is missing"),
         (_with("name", _DELETE), "name: required field is missing"),
