@@ -64,6 +64,23 @@ def _creatable(path: Path, option: str) -> None:
         raise InputError(f"{option}: {str(path)!r} cannot be created in {str(parent)!r}")
 
 
+def _check_out(path: Path, option: str, folder: bool) -> None:
+    path = Path(path)
+    if not path.exists():
+        _creatable(path, option)
+        return
+    if folder and not path.is_dir():
+        raise InputError(f"{option}: {str(path)!r} exists and is not a folder")
+    if not folder and path.is_dir():
+        raise InputError(f"{option}: {str(path)!r} is a folder, not a file")
+    mode, what = (os.W_OK | os.X_OK, "folder") if folder else (os.W_OK, "file")
+    if not os.access(path, mode):
+        raise InputError(f"{option}: {what} {str(path)!r} is not writable")
+    # a run's files are assembled beside its folder, then moved in
+    if folder and not os.access(path.resolve().parent, os.W_OK | os.X_OK):
+        raise InputError(f"{option}: the folder above {str(path)!r} is not writable")
+
+
 def check_out_dir(path: Path, option: str = "--out") -> None:
     """Check, before any work, that ``path`` is or can become a writable folder.
 
@@ -72,17 +89,7 @@ def check_out_dir(path: Path, option: str = "--out") -> None:
     InputError
         One line naming ``option`` and the path.
     """
-    path = Path(path)
-    if path.exists():
-        if not path.is_dir():
-            raise InputError(f"{option}: {str(path)!r} exists and is not a folder")
-        if not os.access(path, os.W_OK | os.X_OK):
-            raise InputError(f"{option}: folder {str(path)!r} is not writable")
-        parent = path.resolve().parent
-        if not os.access(parent, os.W_OK | os.X_OK):  # a run's files are assembled beside it
-            raise InputError(f"{option}: the folder above {str(path)!r} is not writable")
-        return
-    _creatable(path, option)
+    _check_out(path, option, folder=True)
 
 
 def check_out_file(path: Path, option: str) -> None:
@@ -93,11 +100,4 @@ def check_out_file(path: Path, option: str) -> None:
     InputError
         One line naming ``option`` and the path.
     """
-    path = Path(path)
-    if path.exists():
-        if path.is_dir():
-            raise InputError(f"{option}: {str(path)!r} is a folder, not a file")
-        if not os.access(path, os.W_OK):
-            raise InputError(f"{option}: file {str(path)!r} is not writable")
-        return
-    _creatable(path, option)
+    _check_out(path, option, folder=False)
