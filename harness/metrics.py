@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from harness.recorder import STATE_COLUMNS
+from harness.specs import SURFACES
 
 if TYPE_CHECKING:
     from harness.runner import RunResult
@@ -74,7 +75,7 @@ def _surface_factors(result: RunResult, t: np.ndarray) -> list[np.ndarray]:
     """Per surface, the effectiveness its command has at each time: 1, then η or 0 after a fault."""
     factors = [np.ones_like(t) for _ in range(3)]
     for f in result.scenario.fault_specs():
-        i = ("elevator", "aileron", "rudder").index(f.surface)
+        i = SURFACES.index(f.surface)
         # a lost surface's command moves nothing; stuck, floating, hard-over ones ignore it
         factors[i] = np.where(t >= f.time_s - 1e-9, f.eta if f.kind == "loss" else 0.0, 1.0)
     return factors
