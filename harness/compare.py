@@ -29,7 +29,7 @@ from harness.plots import finish_figure
 from harness.runner import RunResult, run_scenario
 from harness.scenario import Scenario, parse_scenario, with_plant
 
-__all__ = ["compare_scenario", "compare_open_loop", "SIGNALS", "OPEN_LOOP_BASE"]
+__all__ = ["compare_scenario", "compare_open_loop", "run_folders", "SIGNALS", "OPEN_LOOP_BASE"]
 
 SIGNALS = (
     ("U_fps", "U (ft/s)"),
@@ -197,6 +197,17 @@ def _table(
     return lines
 
 
+def run_folders(out_dir: Path, plants: tuple[str, ...], open_loop: bool = False) -> list[Path]:
+    """The folders a comparison writes each plant's run outputs to."""
+    if open_loop:
+        return [_run_folder(out_dir, p, d.surface) for d in DEFAULT_DOUBLETS for p in plants]
+    return [_run_folder(out_dir, p) for p in plants]
+
+
+def _run_folder(out_dir: Path, plant: str, tag: str = "") -> Path:
+    return out_dir / (f"{tag}-{plant}" if tag else plant)
+
+
 def _run_all(
     sc: Scenario, plants: tuple[str, ...], out_dir: Path, law_factory=None, tag: str = ""
 ) -> tuple[dict[str, RunResult], dict[str, dict]]:
@@ -207,7 +218,7 @@ def _run_all(
         law = None if law_factory is None else law_factory(plant)
         res = run_scenario(psc, progress=True, law=law)
         results[plant] = res
-        sub = out_dir / (f"{tag}-{plant}" if tag else plant)
+        sub = _run_folder(out_dir, plant, tag)
         write_run(res, sub, figure=False)
         metrics[plant] = compute_metrics(res)
     return results, metrics

@@ -29,7 +29,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from aircraft.yaml_file import YamlFileError, load_yaml_file, short_repr
 from harness.errors import InputError
-from harness.scenario import _first_error_line, load_scenario, with_plant
+from harness.scenario import Name, _first_error_line, load_scenario, with_plant
 
 __all__ = [
     "Suite",
@@ -78,7 +78,7 @@ def _item(v: Any) -> Any:
 class Case(_Strict):
     """One regression case."""
 
-    id: Annotated[str, Field(pattern=r"^[A-Za-z0-9_.+-]+$", max_length=80)]
+    id: Name
     scenario: str  # relative to the suite file
     plant: str | None = None
     metrics: list[Item] = []
@@ -95,7 +95,7 @@ class DefaultItems(_Strict):
 class Suite(_Strict):
     """A validated suite file."""
 
-    name: Annotated[str, Field(pattern=r"^[A-Za-z0-9_.+-]+$", max_length=80)]
+    name: Name
     description: str = ""
     grid_dt_s: Annotated[float, Field(ge=1e-3)] = 0.5  # a finer grid only bloats the files
     metric_tolerance: Tolerance = Tolerance(atol=1e-9, rtol=1e-6)
@@ -173,12 +173,8 @@ def load_suite(name_or_path: str | Path) -> Suite:
         suite = Suite.model_validate({**_normalize_items(raw), "base_dir": str(path.parent)})
     except ValidationError as exc:
         raise InputError(f"{path}: {_first_error_line(exc)}") from None
-    if set(suite.name) == {"."}:  # the baselines go to ROOT/<name>/: "." or ".." escape it
-        raise InputError(f"{path}: name: {suite.name!r} is not a usable name")
     seen = set()
     for i, case in enumerate(suite.cases):
-        if set(case.id) == {"."}:
-            raise InputError(f"{path}: cases[{i}].id: {case.id!r} is not a usable name")
         if case.id in seen:
             raise InputError(f"{path}: cases[{i}].id: {case.id!r} is used twice")
         seen.add(case.id)

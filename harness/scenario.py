@@ -19,7 +19,14 @@ import itertools
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+from pydantic import (
+    AfterValidator,
+    BaseModel,
+    ConfigDict,
+    Field,
+    ValidationError,
+    field_validator,
+)
 
 from aircraft.yaml_file import YamlFileError, load_yaml_file, short_repr
 from harness.errors import InputError
@@ -27,6 +34,7 @@ from harness.specs import SURFACES, ActuatorSpec, FaultSpec
 
 __all__ = [
     "Scenario",
+    "Name",
     "load_scenario",
     "parse_scenario",
     "with_plant",
@@ -196,10 +204,22 @@ class OutputSection(_Strict):
     sample_times_s: list[_NonNeg] = []
 
 
+def _usable_name(v: str) -> str:
+    if set(v) == {"."}:
+        raise ValueError(f"{v!r} is not a usable name (it would escape its folder)")
+    return v
+
+
+# Names become folder and file names (runs/<name>, baselines/<suite>/<case>.*): kept plain.
+Name = Annotated[
+    str, Field(pattern=r"^[A-Za-z0-9_.+-]+$", max_length=80), AfterValidator(_usable_name)
+]
+
+
 class Scenario(_Strict):
     """A validated scenario file."""
 
-    name: Annotated[str, Field(pattern=r"^[A-Za-z0-9_.+-]+$", max_length=80)]
+    name: Name
     description: str = ""
     plant: PlantSection
     model: ModelSection = ModelSection()
@@ -299,6 +319,8 @@ def _first_error_line(exc: ValidationError) -> str:
         return f"{path}.kind: {tag!r} is not one of {expected}"
     if kind == "union_tag_not_found":
         return f"{path}.kind: required field is missing"
+    if kind == "value_error":  # our own validators: their message already names the value
+        return f"{path}: {err['ctx']['error']}"
     msg = err["msg"]
     msg = msg[:1].lower() + msg[1:]  # "Input should be ..." reads on after the path
     return f"{path}: {msg} (got {short_repr(err['input'])})"
@@ -399,8 +421,6 @@ def _check_consistency(sc: Scenario) -> None:
     if sc.model.aircraft_file is not None and not sc.aircraft_path().is_file():
         what = "is not a file" if sc.aircraft_path().exists() else "does not exist"
         raise InputError(f"model.aircraft_file: {sc.model.aircraft_file!r} {what}")
-    if set(sc.name) == {"."}:  # "." or "..": the default output folder runs/<name> would escape
-        raise InputError(f"name: {sc.name!r} is not a usable name")
     if sc.output.steady_window_s < period - 1e-9:
         raise InputError(
             f"output.steady_window_s: {sc.output.steady_window_s!r} is shorter than one control "

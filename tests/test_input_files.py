@@ -57,7 +57,7 @@ def _with(path: str, value):
                 "faults.0",
                 {"surface": "rudder", "kind": "hardover", "direction": True, "time_s": 1},
             ),
-            "faults[0].direction: value error, direction must be the integer 1 or -1, got True",
+            "faults[0].direction: direction must be the integer 1 or -1, got True",
         ),
         (
             _with("reference", {"kind": "step", "time_s": 0.5, "amplitude": 1e308}),

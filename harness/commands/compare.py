@@ -306,8 +306,7 @@ def compare_command(args: argparse.Namespace) -> int:
         return _modes_command(args)
     if args.json:
         raise InputError("--json: only with 'modes' (a comparison writes comparison.json)")
-    from harness.compare import compare_open_loop, compare_scenario
-    from harness.openloop import DEFAULT_DOUBLETS
+    from harness.compare import compare_open_loop, compare_scenario, run_folders
     from harness.scenario import load_scenario
 
     plants = parse_plants("sdc,nonlinear,jsbsim" if args.plants is None else args.plants, minimum=2)
@@ -316,16 +315,14 @@ def compare_command(args: argparse.Namespace) -> int:
     sc = None if args.what is None else load_scenario(Path(args.what))
     if args.open_loop:
         out = args.out or Path("runs") / "compare-open-loop"
-        check_out_dir(out)
-        for sub in (f"{d.surface}-{p}" for d in DEFAULT_DOUBLETS for p in plants):
-            check_out_dir(out / sub)
+        for folder in (out, *run_folders(out, plants, open_loop=True)):
+            check_out_dir(folder)
         doc = compare_open_loop(sc, plants, out)
         runs = [m for d in doc["doublets"].values() for m in d["metrics"].values()]
     else:
         out = args.out or Path("runs") / f"compare-{sc.name}"
-        check_out_dir(out)
-        for p in plants:  # each plant's run goes to a folder of its own
-            check_out_dir(out / p)
+        for folder in (out, *run_folders(out, plants)):
+            check_out_dir(folder)
         runs = list(compare_scenario(sc, plants, out)["metrics"].values())
     print((out / "comparison.md").read_text())
     print(f"wrote {out}/ (overlay and difference figures, comparison.md/.json, per-plant runs)")
