@@ -23,7 +23,13 @@ whether a pilot would call the outcome a recovery. The metrics, all from the rec
 - **recovery**: the first time after which every sample to the end of the run stays in the
   recovery band (tracking errors of U, P, Q, R against the reference, |φ|, |β|), measured from the
   first fault (t = 0 without one); a run that ends outside the band, or ends early, never
-  recovered.
+  recovered. With ``window_s`` > 0 each signal is judged by its RMS over the trailing window
+  instead of sample by sample: in turbulence the air moves the aircraft whatever the controller
+  does (moderate MIL-F-8785C gusts alone put the airspeed error past 15 ft/s and q past
+  0.03 rad/s in single samples), and a trailing RMS asks that the motion *on average* be back in
+  band. An RMS, not a mean, so that an undamped oscillation still counts (its RMS is its
+  amplitude / √2); the price is a recovery time late by up to about half the window in still
+  air.
 
 The criteria (all optional; ``null`` switches one off), their defaults and what they read:
 
@@ -35,7 +41,8 @@ The criteria (all optional; ``null`` switches one off), their defaults and what 
   row (a surface a fault took away — lost with η = 0, stuck, floating, hard-over — is not judged
   after its fault: a hard-over surface sits on its stop by definition);
 - ``recovery``: ``within_s`` 30 s after the first fault, band ``dU_fps`` 10, ``rate_radps`` 0.02
-  (each of P, Q, R), ``phi_rad`` 0.0873 (5°), ``beta_rad`` 0.0349 (2°).
+  (each of P, Q, R), ``phi_rad`` 0.0873 (5°), ``beta_rad`` 0.0349 (2°), ``window_s`` 0 (every
+  sample; the shipped turbulent scenarios set 5 s).
 
 A run whose status is not ``ok`` fails whatever the criteria say. ``reasons`` names each failed
 criterion by its scenario field (``criteria.phi_max_rad: ...``) with the value measured and the
@@ -62,6 +69,7 @@ __all__ = [
     "load_factor",
     "altitude_history_ft",
     "recovery_time",
+    "trailing_rms",
     "evaluate",
 ]
 
@@ -86,6 +94,8 @@ class RecoveryBand(_Strict):
     rate_radps: Annotated[float, Field(gt=0.0, le=10.0)] = 0.02
     phi_rad: Annotated[float, Field(gt=0.0, le=3.1416)] = 5.0 * _DEG
     beta_rad: Annotated[float, Field(gt=0.0, le=1.5708)] = 2.0 * _DEG
+    # 0: every sample in band; > 0: each signal's RMS over this trailing window (turbulence)
+    window_s: Annotated[float, Field(ge=0.0, le=60.0)] = 0.0
 
 
 class Criteria(_Strict):
@@ -204,6 +214,31 @@ def recovery_time(t: np.ndarray, in_band: np.ndarray, from_s: float) -> float | 
         return float(t[after][0]) if after.any() else None
     k = int(bad[-1]) + 1
     return float(t[k])
+
+
+def trailing_rms(x: np.ndarray, n: int) -> np.ndarray:
+    """RMS of ``x`` over each sample and the ``n - 1`` before it (fewer at the start).
+
+    Parameters
+    ----------
+    x : ndarray
+        The signal, one sample per control period.
+    n : int
+        The window in samples (1: ``|x|`` itself).
+
+    Returns
+    -------
+    ndarray
+        The trailing RMS, same length as ``x``.
+    """
+    x = np.asarray(x, dtype=float)
+    if n <= 1:
+        return np.abs(x)
+    # cumulative sums of squares: O(len) for any window
+    c = np.concatenate(([0.0], np.cumsum(x * x)))
+    k = np.arange(1, len(x) + 1)
+    lo = np.maximum(k - n, 0)
+    return np.sqrt(np.maximum(c[k] - c[lo], 0.0) / (k - lo))
 
 
 def _peak(sig: np.ndarray, t: np.ndarray) -> dict:
@@ -391,6 +426,8 @@ def _recovery(
     errs["phi_rad"] = np.abs(np.asarray(cols["phi_rad"]))
     errs["beta_rad"] = np.abs(np.asarray(cols[_beta_column(cols)]))
     limits["phi_rad"], limits["beta_rad"] = band.phi_rad, band.beta_rad
+    n_window = int(round(band.window_s / period_s)) if band.window_s > 0 else 1
+    errs = {y: trailing_rms(e, n_window) for y, e in errs.items()}
     inside = {y: errs[y] <= limits[y] for y in limits}
     in_band = np.logical_and.reduce(list(inside.values()))
     ended_early = t[-1] < duration_s - 0.5 * period_s
@@ -400,8 +437,9 @@ def _recovery(
         why = f"the run ended at t = {t[-1]:.2f} s"
     elif t_rec is None:
         out = [y for y in limits if not inside[y][-1]]
+        rms = f"RMS over {band.window_s:g} s of " if n_window > 1 else ""
         why = "at the end " + ", ".join(
-            f"|{y if y in ('phi_rad', 'beta_rad') else y + ' error'}| = {errs[y][-1]:.3g} "
+            f"{rms}|{y if y in ('phi_rad', 'beta_rad') else y + ' error'}| = {errs[y][-1]:.3g} "
             f"> {limits[y]:.4g}"
             for y in out
         )

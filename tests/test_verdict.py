@@ -16,6 +16,7 @@ from ftcsim.harness.verdict import (
     load_factor,
     recovery_time,
     surface_limit_times,
+    trailing_rms,
 )
 
 U0 = 824.2
@@ -211,6 +212,43 @@ def test_load_factor_and_integrated_altitude_identities():
     assert source == "plant h_ft" and h[-1] == pytest.approx(32990.0)
 
 
+def test_trailing_rms_identities():
+    rng = np.random.default_rng(3)
+    x = rng.normal(size=500)
+    assert np.array_equal(trailing_rms(x, 1), np.abs(x))
+    n = 40
+    brute = [np.sqrt(np.mean(x[max(0, k - n + 1) : k + 1] ** 2)) for k in range(len(x))]
+    assert np.allclose(trailing_rms(x, n), brute, rtol=1e-12, atol=0.0)
+    assert np.allclose(trailing_rms(np.full(50, -2.5), 7), 2.5, rtol=1e-15)
+    # a sinusoid over whole periods: amplitude / sqrt(2)
+    k = np.arange(2000)
+    s = 0.3 * np.sin(2 * np.pi * k / 100)
+    assert trailing_rms(s, 400)[-1] == pytest.approx(0.3 / math.sqrt(2), rel=1e-12)
+
+
+def test_windowed_recovery_passes_gusty_motion_and_still_catches_an_oscillation():
+    # white "gust" noise on q: sigma 0.01 rad/s, so single samples pass 0.02 rad/s about 5 % of
+    # the time and the sample-wise band never holds; its 5 s RMS (300 samples) is 0.01 +- 4 %
+    rng = np.random.default_rng(7)
+    cols = _record()
+    cols["Q_radps"] = rng.normal(0.0, 0.01, size=len(cols["t_s"]))
+    windowed = Criteria(recovery=RecoveryBand(window_s=5.0))
+    assert "recovery" in _judge(cols)["failed"]
+    assert _judge(cols, windowed)["verdict"] == "pass"
+    # an undamped 0.03 rad/s oscillation: RMS 0.021 > 0.02, not averaged away by the window
+    t = cols["t_s"]
+    cols["Q_radps"] = 0.03 * np.sin(2 * np.pi * t / 5.0)
+    v = _judge(cols, windowed)
+    assert v["failed"] == ["recovery"] and "RMS over 5 s of |Q_radps error|" in v["reasons"][0]
+    # a still-air transient: the windowed recovery comes later, by less than the window
+    cols = _record()
+    cols["P_radps"] = np.where(t >= 10.0, 0.1 * np.exp(-(t - 10.0) / 2.0), 0.0)
+    sample = _judge(cols)["handling"]["recovery"]["t_recover_s"]
+    late = _judge(cols, windowed)["handling"]["recovery"]["t_recover_s"]
+    assert sample == pytest.approx(10.0 + 2.0 * math.log(5.0), abs=PERIOD)
+    assert sample < late < sample + 5.0
+
+
 def test_recovery_time_edges():
     t = np.arange(6.0)
     assert recovery_time(t, np.array([0, 0, 1, 0, 1, 1], bool), 0.0) == 4.0
@@ -226,6 +264,8 @@ def test_recovery_time_edges():
         {"recovery": {"within_s": 0.0}},
         {"recovery": {"band": 1.0}},
         {"phi_max_deg": 30.0},
+        {"recovery": {"window_s": -1.0}},
+        {"recovery": {"window_s": 120.0}},
     ],
 )
 def test_bad_criteria_are_refused(raw):

@@ -102,6 +102,13 @@ def summary_lines(metrics: dict, out_dir: Path, wall_s: float) -> list[str]:
     return lines
 
 
+def _recovery_sample_by_sample_in_turbulence(sc) -> bool:
+    """Whether the scenario flies in turbulence and judges its recovery band on single samples."""
+    rec = sc.criteria.recovery
+    turbulent = sc.mismatch is not None and sc.mismatch.turbulence is not None
+    return turbulent and rec is not None and rec.window_s == 0.0
+
+
 def run_command(args: argparse.Namespace) -> int:
     """Run the scenario; exit 0 if its status is ok, 1 if it diverged or failed.
 
@@ -126,4 +133,9 @@ def run_command(args: argparse.Namespace) -> int:
     metrics = write_run(result, out, figure=False if args.no_figure else None)
     for line in summary_lines(metrics, out, result.wall_s):
         print(line)
+    if _recovery_sample_by_sample_in_turbulence(sc):
+        print(
+            "  note: recovery judged sample by sample in turbulence; set "
+            "criteria.recovery.window_s (e.g. 5.0) to judge each signal's RMS over a window"
+        )
     return 0 if result.status == "ok" else 1

@@ -15,3 +15,7 @@ duration_s: 60.0
 mismatch:
   turbulence: {severity: moderate}
   seed: 1
+criteria:
+  # the gusts alone move the aircraft past the default band in single samples: judge each
+  # signal's RMS over the last 5 s (harness/verdict.py)
+  recovery: {window_s: 5.0}
