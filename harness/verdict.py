@@ -58,6 +58,7 @@ from typing import Annotated
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
+from ftcsim.controllers.schedule import nearest_step
 from ftcsim.harness.specs import SURFACES
 
 __all__ = [
@@ -426,7 +427,7 @@ def _recovery(
     errs["phi_rad"] = np.abs(np.asarray(cols["phi_rad"]))
     errs["beta_rad"] = np.abs(np.asarray(cols[_beta_column(cols)]))
     limits["phi_rad"], limits["beta_rad"] = band.phi_rad, band.beta_rad
-    n_window = int(round(band.window_s / period_s)) if band.window_s > 0 else 1
+    n_window = max(1, nearest_step(band.window_s, period_s))
     errs = {y: trailing_rms(e, n_window) for y, e in errs.items()}
     inside = {y: errs[y] <= limits[y] for y in limits}
     in_band = np.logical_and.reduce(list(inside.values()))
