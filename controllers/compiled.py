@@ -712,6 +712,9 @@ class CompiledFPRELaw(FPRELaw):
         self._u = p.u
         self._G_view = p.G
         self._G_view.flags.writeable = True
+        # full-size G with zero rows for failed inputs, filled from the kernel's once per call
+        self._G_full_kernel = np.zeros((p.m, p.n))
+        self._G_scattered = False
 
     @property
     def compiled(self) -> bool:
@@ -749,6 +752,7 @@ class CompiledFPRELaw(FPRELaw):
         self._stale = True
         self._gains = None
         self._G_full = None
+        self._G_scattered = False
 
     @property
     def last_solution(self) -> CareSolution | None:
@@ -811,7 +815,10 @@ class CompiledFPRELaw(FPRELaw):
         if self._from_kernel:
             if self._all_active:
                 return self._G_view
-            self._materialize()
+            if not self._G_scattered:  # the recorder asks every period: no materializing
+                self._G_full_kernel[self.active] = self._G_view
+                self._G_scattered = True
+            return self._G_full_kernel
         return FPRELaw.G.fget(self)  # type: ignore[attr-defined]
 
     @property
