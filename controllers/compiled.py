@@ -637,6 +637,16 @@ def compile_kernel() -> float:
 # -- the law -----------------------------------------------------------------------------------
 
 
+def _rows_view(full: np.ndarray, rows: np.ndarray) -> np.ndarray | None:
+    """The rows of ``full`` selected by the mask ``rows`` as a view, if they form a slice."""
+    idx = np.flatnonzero(rows)
+    if idx.size == 0:
+        return None
+    step = int(idx[1] - idx[0]) if idx.size > 1 else 1
+    view = full[idx[0] : idx[-1] + 1 : step]
+    return view if np.array_equal(np.arange(idx[0], idx[-1] + 1, step), idx) else None
+
+
 class CompiledFPRELaw(FPRELaw):
     """:class:`~ftcsim.controllers.fpre.FPRELaw` whose per-call work is one :func:`fpre_step`.
 
@@ -713,7 +723,9 @@ class CompiledFPRELaw(FPRELaw):
         self._G_view = p.G
         self._G_view.flags.writeable = True
         # full-size G with zero rows for failed inputs, filled from the kernel's once per call
+        # through a view of the active rows (a slice: 8 times cheaper than a masked assignment)
         self._G_full_kernel = np.zeros((p.m, p.n))
+        self._G_active_rows = _rows_view(self._G_full_kernel, self.active)
         self._G_scattered = False
 
     @property
@@ -816,7 +828,10 @@ class CompiledFPRELaw(FPRELaw):
             if self._all_active:
                 return self._G_view
             if not self._G_scattered:  # the recorder asks every period: no materializing
-                self._G_full_kernel[self.active] = self._G_view
+                if self._G_active_rows is not None:
+                    self._G_active_rows[...] = self._G_view
+                else:
+                    self._G_full_kernel[self.active] = self._G_view
                 self._G_scattered = True
             return self._G_full_kernel
         return FPRELaw.G.fget(self)  # type: ignore[attr-defined]

@@ -22,6 +22,7 @@ import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
+from operator import le as _le
 
 import numpy as np
 from tqdm import tqdm
@@ -234,16 +235,25 @@ class Envelope:
         self.x_trim = np.asarray(x_trim, dtype=float)
         self.fields = tuple(ENVELOPE_BOUND_OF[name] for name in dc8.STATE_NAMES)
         self.bounds = np.array([getattr(sc.envelope, f) for f in self.fields])
-        # plain lists: eight float comparisons beat numpy's per-call overhead
+        # plain lists: eight float comparisons in C (map over operator.le) beat numpy's per-call
+        # overhead on eight values; map stops at the bounds' eight, so a whole sample can be
+        # passed
         self._lo = (self.x_trim - self.bounds).tolist()
         self._hi = (self.x_trim + self.bounds).tolist()
 
+    def inside(self, values) -> bool:
+        """Whether the state, the first 8 of ``values``, is inside (NaN never is): the cheap test.
+
+        Parameters
+        ----------
+        values : sequence of float
+            The stability-axis state, optionally followed by more values (a plant sample).
+        """
+        return all(map(_le, self._lo, values)) and all(map(_le, values, self._hi))
+
     def violation(self, x) -> str:
         """'' if ``x`` (8 floats) is inside (NaN never is), else one line naming the state."""
-        for xi, lo, hi in zip(x, self._lo, self._hi, strict=True):
-            if not lo <= xi <= hi:
-                break
-        else:
+        if self.inside(x):
             return ""
         x = np.asarray(x, dtype=float)
         if not np.all(np.isfinite(x)):
@@ -354,7 +364,8 @@ class _Flight:
         shift = self.shift
         shifted = any(shift)
         append, control = self.rec.append, law.control
-        violation_of = Envelope(sc, self.x_trim).violation
+        envelope = Envelope(sc, self.x_trim)
+        inside = envelope.inside
         sample, advance = plant.sample, plant.advance
         measure = None if self.sensors is None else self.sensors.measure
         # the fault check costs one comparison per period: the period of the next fault's step
@@ -369,10 +380,10 @@ class _Flight:
                 x_meas = m.x
                 v += m.recorded  # recorded after the plant's extras (MEASURED_COLUMNS)
             z = z_of_k(k)
-            violation = violation_of(v[:8])
-            if violation:
+            if not inside(v):  # the plant's true state left the envelope (or is not finite)
                 append(t, v, u, z, G, law.phase)
-                self.status, self.reason = "diverged", f"t = {t:.3f} s: {violation}"
+                self.status = "diverged"
+                self.reason = f"t = {t:.3f} s: {envelope.violation(v[:8])}"
                 break
             x = np.array(x_meas)  # what the controller measures, nothing else of the plant
             if shifted:  # the oracle: the plant's trim state seen as the model's

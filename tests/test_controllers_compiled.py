@@ -156,6 +156,29 @@ def test_compiled_law_matches_scipy_on_random_badly_scaled_systems(seed, unstabl
     assert law.fallbacks == []
 
 
+@pytest.mark.parametrize(
+    "eta", [[1, 1, 1, 0], [1, 0, 1, 0], [0.5, 1, 0, 1]], ids=["slice", "strided", "scattered"]
+)
+def test_gain_of_a_law_with_failed_inputs_is_the_full_size_reference_gain(eta):
+    # four inputs, so that the active rows are a slice, a strided slice, or neither
+    model = _PolyModel(1, unstable=False)
+    model.Bm = np.hstack([model.Bm, model.Bm[:, :1] * 0.7 + model.Bm[:, 1:2] * 0.2])
+    eta = np.array(eta, dtype=float)
+    Q_out, R = np.diag([1e-2, 1.0, 1.0, 1.0]), np.eye(4)
+    law = CompiledFPRELaw(model, Q_out, R, eta, x_probe=np.zeros(8))
+    ref = FPRELaw(model, Q_out, R, "scipy", eta)
+    z = np.zeros(4)
+    gains = []
+    for k in range(6):  # G moves with x: a gain left from an earlier call would show
+        x = 0.3 * model.scale * np.sin(0.2 * k + np.arange(8))
+        u = law.control(x, z)
+        assert law.last_solution.method == ("scipy" if k == 0 else "compiled")  # cold start
+        assert law.G.shape == (4, 8) and not law.G[eta == 0].any()
+        assert_law_matches_reference(law, ref, x, z, u)
+        gains.append(law.G.copy())
+    assert not np.array_equal(gains[0], gains[-1])
+
+
 # -- fallbacks -----------------------------------------------------------------------------------
 
 

@@ -15,7 +15,7 @@ from ftcsim.harness.cli import main
 from ftcsim.harness.errors import InputError
 from ftcsim.harness.outputs import OUTPUT_FILES, write_run
 from ftcsim.harness.plants.native import NativePlant
-from ftcsim.harness.runner import build_law, reference_signal, run_scenario
+from ftcsim.harness.runner import Envelope, build_law, reference_signal, run_scenario
 from ftcsim.harness.scenario import DEFAULT_ACTUATORS, load_scenario, parse_scenario
 from ftcsim.harness.specs import SURFACES, FaultSpec
 
@@ -155,6 +155,27 @@ def test_state_outside_envelope_at_start_is_diverged():
     res = run_scenario(sc, progress=False)  # the initial dU = 5 ft/s is already outside
     assert res.status == "diverged" and res.recorder.n == 1
     assert res.reason.startswith("t = 0.000 s: |U - U0| = 5.0000 ft/s exceeds envelope.dU_max_fps")
+
+
+def test_envelope_test_on_a_whole_sample_matches_its_bounds_state_by_state():
+    sc = _scenario()
+    x_trim = dc8.cruise().trim_state
+    env = Envelope(sc, x_trim)
+    extras = [1e9, float("nan")]  # a plant sample's surfaces and extras are not checked
+    assert env.inside(list(x_trim) + extras) and env.violation(list(x_trim)) == ""
+    for i in range(8):
+        for sign in (1.0, -1.0):
+            x = np.array(x_trim, dtype=float)
+            x[i] += sign * env.bounds[i]  # on the bound: inside
+            assert env.inside(x.tolist() + extras)
+            x[i] += sign * 1e-9 * max(1.0, env.bounds[i])  # just beyond: outside, named
+            assert not env.inside(x.tolist() + extras)
+            assert f"envelope.{env.fields[i]}" in env.violation(x.tolist())
+        for bad in (float("nan"), float("inf"), -float("inf")):
+            x = np.array(x_trim, dtype=float)
+            x[i] = bad
+            assert not env.inside(x.tolist() + extras)
+            assert env.violation(x.tolist()) == f"non-finite state ({dc8.STATE_NAMES[i]})"
 
 
 def test_healthy_paper_case_metrics_within_bounds(tmp_path):
