@@ -42,6 +42,21 @@ filter's parameter estimate is the recursive least-squares estimate on the momen
 the SDC model. Compared with RLS on differentiated measurements it treats sensor noise as
 measurement noise (no numerical derivative of a noisy signal) and turbulence as process noise.
 
+The air. In turbulence the gusts' forces and moments enter the same residuals as the surfaces'.
+Left to white process noise, the filter reads them as effectiveness changes (a gust that happens
+to correlate with a command over a second moves η̂). With a design turbulence the filter carries
+k gust states g, each a first-order Gauss–Markov shaping filter (a stationary σ and a correlation
+time: the Dryden σ and L/V, Hoblit, *Gust Loads on Aircraft*, AIAA 1988, ch. 3; MIL-F-8785C
+3.7.2), entering the model as the aerodynamics see them, ẋ = … + F_g g, and the air data as
+y = x + H_g g (air-relative velocity); x is then the ground-relative state. This is the
+augmented-state treatment of coloured process noise (Bryson & Henrikson, "Estimation using
+sampled data containing sequentially correlated noise", J. Spacecraft 5(6), 1968; Gelb, *Applied
+Optimal Estimation*, MIT Press 1974, §4.5), as used for wind estimation in aircraft parameter
+identification (Klein & Morelli, *Aircraft System Identification*, AIAA 2006, ch. 11). A gust is
+coloured with a time constant of seconds and uncorrelated with the commands, so the filter
+separates it from an effectiveness that scales the command. The caller computes F_g, H_g and the
+shaping filters from its own design turbulence (never the plant's air).
+
 Why a mean-reverting parameter model. A parameter is visible only through its regressor: a lost
 rudder's η only while the rudder is commanded, an offset b only against the other moments. With
 a random-walk parameter (or RLS with plain exponential forgetting) an unexcited parameter's
@@ -61,9 +76,15 @@ Decision logic (per surface, evaluated at every control step)
    (1 − η̂ ≥ ``min_eta_drop``, |b̂| ≥ ``min_offset_rad`` or |ĉ| ≥ ``min_float_gain``), and η̂ is
    known to ``max_eta_std``. Statistical significance alone would flag any tiny model error once
    the data are plentiful; magnitude alone would fire on noise.
-2. *Persistence.* The condition must hold without interruption for ``persistence_s`` — a
-   sequential test in the spirit of the CUSUM/GLR rules of Basseville & Nikiforov, *Detection of
-   Abrupt Changes* (Prentice Hall, 1993), which trades detection delay against false alarms.
+   The χ² tested is averaged over a sliding window of ``window_s``: the filter's parameter
+   estimate is the maximum-likelihood estimate of the change, so χ²_i is its generalized
+   likelihood ratio against "healthy" (Willsky & Jones, "A generalized likelihood ratio approach
+   to the detection and estimation of jumps in linear systems", IEEE TAC 21(1), 1976), and the
+   window mean is the moving-window form of that test (Basseville & Nikiforov, *Detection of
+   Abrupt Changes*, Prentice Hall 1993, §2.4 and §7.2): an excursion a gust causes for a fraction
+   of the window does not fire it, a fault that persists does.
+2. *Persistence.* The condition must hold without interruption for ``persistence_s``, which
+   trades detection delay against false alarms (Basseville & Nikiforov).
    No decision is taken during ``warmup_s`` after the first measurement (the filter's transient).
 3. *Isolation.* Of the surfaces whose test fired, the one with the largest χ² is declared (the
    input columns of B are independent, so a fault shows up on its own surface's parameters).
@@ -76,12 +97,14 @@ Decision logic (per surface, evaluated at every control step)
    not used). A stuck surface with |δ0| < ``min_offset_rad`` has no effect but its missing one: it
    is indistinguishable from a total loss from the state alone, and declared as one (the
    accommodation is the same).
-5. *Change.* A declared surface keeps being watched; when, with η̂ known to ``max_eta_std``, its
-   classification acts differently from the declared one (floating or not, η by more than
-   ``eta_change``, or the position — 0 for a loss — by more than ``offset_change_rad``) for
-   ``persistence_s``, a changed diagnosis is
-   declared (the accommodation restarts from it). A declared fault is never withdrawn: once the
-   accommodated law stops using a surface, nothing shows whether it recovered.
+5. *Change,* with hysteresis. A declared surface keeps being watched; when, with η̂ known to
+   ``max_eta_std``, its classification acts differently from the declared one (floating or not,
+   η by more than ``eta_change``, or the position — 0 for a loss — by more than
+   ``offset_change_rad``, each also beyond its significance) for ``change_persistence_s``, and at
+   least ``redeclare_dwell_s`` after the surface's last declaration, a changed diagnosis is
+   declared (the accommodation restarts from it). A declared fault is never withdrawn, nor
+   re-declared as a loss too small to count: once the accommodated law stops using a surface,
+   nothing shows whether it recovered.
 
 What each declaration hands over is a :class:`~ftcsim.controllers.accommodation.Diagnosis` of
 the whole faulty state: the effectiveness of every declared surface, and as the known
@@ -185,6 +208,23 @@ class DiagnosisConfig:
         Significance (in standard deviations) a floating gain and a stuck offset need.
     eta_change, offset_change_rad : float
         How far a declared surface's estimate must move for a changed diagnosis.
+    gust_input : tuple of tuple of float
+        F_g (n, k): how the k gust states enter the nominal model's derivative,
+        ẋ += F_g g (the negated aerodynamic derivative columns of the air-relative velocities and
+        rates). Empty: still air, no gust states.
+    gust_output : tuple of tuple of float
+        H_g (n, k): the measurement is y = x + H_g g (air data measure the velocity relative to
+        the air: −1 from each velocity gust onto its velocity).
+    gust_sigma, gust_tau_s : tuple of float
+        Stationary standard deviation and correlation time of each gust state (k): first-order
+        Gauss–Markov shaping filters of the design turbulence.
+    window_s : float
+        The detection statistic is χ² averaged over this sliding window, s (0: the current χ²).
+    change_persistence_s : float or None
+        How long a changed estimate must hold before a changed diagnosis, s (None: as
+        ``persistence_s``).
+    redeclare_dwell_s : float
+        No changed diagnosis of a surface sooner than this after its last declaration, s.
     """
 
     measurement_sigma: tuple[float, ...]
@@ -213,6 +253,13 @@ class DiagnosisConfig:
     offset_z: float = 3.0
     eta_change: float = 0.2
     offset_change_rad: float = 0.03
+    gust_input: tuple[tuple[float, ...], ...] = ()
+    gust_output: tuple[tuple[float, ...], ...] = ()
+    gust_sigma: tuple[float, ...] = ()
+    gust_tau_s: tuple[float, ...] = ()
+    window_s: float = 0.0
+    change_persistence_s: float | None = None
+    redeclare_dwell_s: float = 0.0
 
     def __post_init__(self) -> None:
         n = len(self.measurement_sigma)
@@ -252,7 +299,7 @@ class DiagnosisConfig:
         for name in positive:
             if not _number(getattr(self, name), strict=True):
                 raise _bad(name, getattr(self, name), "a finite number > 0")
-        for name in ("persistence_s", "warmup_s"):
+        for name in ("persistence_s", "warmup_s", "window_s", "redeclare_dwell_s"):
             if not _number(getattr(self, name), strict=False):
                 raise _bad(name, getattr(self, name), "a finite number >= 0")
         for name in ("eta_stuck_max", "eta_floor", "min_eta_drop"):
@@ -261,6 +308,21 @@ class DiagnosisConfig:
                 raise _bad(name, v, "a number in (0, 1)")
         if not 0 < self.hardover_fraction <= 1:
             raise _bad("hardover_fraction", self.hardover_fraction, "a number in (0, 1]")
+        cp = self.change_persistence_s
+        if cp is not None and not _number(cp, strict=False):
+            raise _bad("change_persistence_s", cp, "a finite number >= 0 or None")
+        self._check_gusts(n)
+
+    def _check_gusts(self, n: int) -> None:
+        k = len(self.gust_sigma)
+        _positive_vector("gust_sigma", self.gust_sigma, k, allow_zero=False)
+        _positive_vector("gust_tau_s", self.gust_tau_s, k, allow_zero=False)
+        for name in ("gust_input", "gust_output"):
+            M = np.array(getattr(self, name), dtype=float)
+            if k == 0 and M.size == 0:
+                continue
+            if M.shape != (n, k) or not np.isfinite(M).all():
+                raise _bad(name, getattr(self, name), f"a finite {n} x {k} matrix (k = gust_sigma)")
 
     @property
     def n(self) -> int:
@@ -271,6 +333,11 @@ class DiagnosisConfig:
     def m(self) -> int:
         """Number of surfaces."""
         return len(self.rate_limit_radps)
+
+    @property
+    def k(self) -> int:
+        """Number of gust states (0: still air)."""
+        return len(self.gust_sigma)
 
 
 @dataclass(frozen=True)
@@ -367,15 +434,28 @@ class SurfaceDiagnoser:
         self.model = model
         self.config = cfg = config
         self.T = float(period_s)
-        n, m = cfg.n, cfg.m
-        self.n, self.m = n, m
+        n, m, k = cfg.n, cfg.m, cfg.k
+        self.n, self.m, self.k = n, m, k
         self.p = PARAMETERS_PER_SURFACE * m
+        self._th = slice(n + k, n + k + self.p)  # where θ sits in the filter state
         self._S = np.array(cfg.float_regressor, dtype=float)
         self._lo = np.array(cfg.travel_low_rad, dtype=float)
         self._hi = np.array(cfg.travel_high_rad, dtype=float)
         self._rate_step = np.array(cfg.rate_limit_radps, dtype=float) * self.T
         self._R_meas = np.diag(np.array(cfg.measurement_sigma, dtype=float) ** 2)
         self._Q_x = np.diag(np.array(cfg.process_psd, dtype=float)) * self.T
+        # gust shaping filters: g_{k+1} = a_g g_k + w, Var w = (1 − a_g²) σ_g² (exact for a
+        # first-order Gauss–Markov process held over the period)
+        self._Fg = np.array(cfg.gust_input, dtype=float).reshape(n, k)
+        self._Hg = np.array(cfg.gust_output, dtype=float).reshape(n, k)
+        sig_g = np.array(cfg.gust_sigma, dtype=float)
+        self._a_g = np.exp(-self.T / np.array(cfg.gust_tau_s, dtype=float))
+        self._P_g0 = np.diag(sig_g**2)
+        self._Q_g = np.diag((1.0 - self._a_g**2) * sig_g**2)
+        H = np.zeros((n, n + k + self.p))
+        H[:, :n] = np.eye(n)
+        H[:, n : n + k] = self._Hg
+        self._H = H
         # Gauss–Markov parameters: θ_{k+1} − θ0 = a (θ_k − θ0) + w, Var w = (1 − a²) σ0²
         # the offset is slower than η and c: an oscillating command's effect must be read as η
         tau = np.tile([cfg.tau_param_s, cfg.tau_offset_s, cfg.tau_param_s], m)
@@ -385,8 +465,15 @@ class SurfaceDiagnoser:
         self._Q_theta = np.diag((1.0 - self._a**2) * sig0**2)
         self._theta0 = np.tile([1.0, 0.0, 0.0], m)
         self._x_ref = None if cfg.x_ref is None else np.array(cfg.x_ref, dtype=float)
+        # the detection window (χ² of each surface, the last N samples)
+        self._N_win = max(1, round(cfg.window_s / self.T))
+        self._chi2_win = np.zeros((self._N_win, m))
+        self._n_win = 0
+        self._change_persistence = (
+            cfg.persistence_s if cfg.change_persistence_s is None else cfg.change_persistence_s
+        )
         # filter state
-        self._z: np.ndarray | None = None  # [x̂ (n), θ̂ (p)]
+        self._z: np.ndarray | None = None  # [x̂ (n), ĝ (k), θ̂ (p)]
         self._P: np.ndarray | None = None
         self._act = np.zeros(m)  # nominal actuator position (from trim)
         self._t_last: float | None = None
@@ -397,6 +484,13 @@ class SurfaceDiagnoser:
         self._change_onset: list[float | None] = [None] * m
         self._declared: dict[int, Declaration] = {}
         self.declarations: list[Declaration] = []
+
+    @property
+    def gust_estimate(self) -> np.ndarray:
+        """The filter's current gust states ĝ (k,; empty in still air)."""
+        if self._z is None:
+            return np.zeros(self.k)
+        return self._z[self.n : self.n + self.k].copy()
 
     # -- public interface -------------------------------------------------------------------
 
@@ -456,22 +550,28 @@ class SurfaceDiagnoser:
         if self._x_ref is None:
             self._x_ref = x.copy()
         self._t_first = t_s
-        self._z = np.concatenate([x, self._theta0])
-        P = np.zeros((self.n + self.p, self.n + self.p))
-        P[: self.n, : self.n] = self._R_meas
-        P[self.n :, self.n :] = self._P_theta0
+        n, k = self.n, self.k
+        # y = x + H_g g with g from its prior: x̂ = y, correlated with ĝ through H_g
+        self._z = np.concatenate([x, np.zeros(k), self._theta0])
+        P = np.zeros((n + k + self.p, n + k + self.p))
+        P[:n, :n] = self._R_meas + self._Hg @ self._P_g0 @ self._Hg.T
+        P[:n, n : n + k] = -self._Hg @ self._P_g0
+        P[n : n + k, :n] = P[:n, n : n + k].T
+        P[n : n + k, n : n + k] = self._P_g0
+        P[self._th, self._th] = self._P_theta0
         self._P = P
 
-    def _deriv(self, x: np.ndarray, theta: np.ndarray, a: np.ndarray) -> np.ndarray:
-        """ẋ of the nominal model with the surfaces' deflections δ_eff(x, θ)."""
+    def _deriv(self, x: np.ndarray, g: np.ndarray, theta: np.ndarray, a: np.ndarray) -> np.ndarray:
+        """ẋ of the nominal model in the gusts g with the surfaces' deflections δ_eff(x, θ)."""
         th = theta.reshape(self.m, PARAMETERS_PER_SURFACE)
-        s = self._S @ (x - self._x_ref)
+        s = self._S @ (x + self._Hg @ g - self._x_ref)  # the flow angles are air-relative
         delta = th[:, 0] * a + th[:, 1] + th[:, 2] * s
         model = self.model
         return (
             np.asarray(model.A(x), dtype=float) @ x
             + np.asarray(model.d, dtype=float).reshape(-1)
             + np.asarray(model.B(x), dtype=float) @ delta
+            + self._Fg @ g
         )
 
     def _actuator(self, u: np.ndarray) -> np.ndarray:
@@ -484,12 +584,12 @@ class SurfaceDiagnoser:
 
     def _predict(self, u: np.ndarray) -> None:
         assert self._z is not None and self._P is not None
-        n, T = self.n, self.T
-        x, theta = self._z[:n], self._z[n:]
+        n, k, T = self.n, self.k, self.T
+        x, g, theta = self._z[:n], self._z[n : n + k], self._z[self._th]
         a = self._actuator(u)
-        # Heun over the period with the command held
-        k1 = self._deriv(x, theta, a)
-        k2 = self._deriv(x + T * k1, theta, a)
+        # Heun over the period with the command and the gusts held
+        k1 = self._deriv(x, g, theta, a)
+        k2 = self._deriv(x + T * k1, g, theta, a)
         x_new = x + 0.5 * T * (k1 + k2)
         # linearisation at the start of the period
         J_x = np.empty((n, n))
@@ -497,59 +597,67 @@ class SurfaceDiagnoser:
             h = 1e-6 * max(1.0, abs(x[j]))
             xp = x.copy()
             xp[j] += h
-            J_x[:, j] = (self._deriv(xp, theta, a) - k1) / h
+            J_x[:, j] = (self._deriv(xp, g, theta, a) - k1) / h
         B = np.asarray(self.model.B(x), dtype=float)
-        s = self._S @ (x - self._x_ref)
+        s = self._S @ (x + self._Hg @ g - self._x_ref)
         J_th = np.empty((n, self.p))
         for i in range(self.m):
             col = B[:, i]
             J_th[:, 3 * i] = col * a[i]
             J_th[:, 3 * i + 1] = col
             J_th[:, 3 * i + 2] = col * s[i]
+        c = theta[2::PARAMETERS_PER_SURFACE]
+        J_g = self._Fg + (B * c) @ self._S @ self._Hg  # a floating surface trails the gust too
         TJ = T * J_x
         F = np.eye(n) + TJ + 0.5 * TJ @ TJ
         G = T * (J_th + 0.5 * TJ @ J_th)
-        Phi = np.zeros((n + self.p, n + self.p))
+        G_g = T * (J_g + 0.5 * TJ @ J_g)
+        N = n + k + self.p
+        Phi = np.zeros((N, N))
         Phi[:n, :n] = F
-        Phi[:n, n:] = G
-        Phi[n:, n:] = np.diag(self._a)
+        Phi[:n, n : n + k] = G_g
+        Phi[:n, self._th] = G
+        Phi[n : n + k, n : n + k] = np.diag(self._a_g)
+        Phi[self._th, self._th] = np.diag(self._a)
         Q = np.zeros_like(Phi)
         Q[:n, :n] = self._Q_x
-        Q[n:, n:] = self._Q_theta
+        Q[n : n + k, n : n + k] = self._Q_g
+        Q[self._th, self._th] = self._Q_theta
         theta_new = self._theta0 + self._a * (theta - self._theta0)
-        self._z = np.concatenate([x_new, theta_new])
+        self._z = np.concatenate([x_new, self._a_g * g, theta_new])
         self._P = Phi @ self._P @ Phi.T + Q
 
     def _update(self, y: np.ndarray) -> None:
         assert self._z is not None and self._P is not None
-        n = self.n
-        P = self._P
-        innov = y - self._z[:n]
-        S = P[:n, :n] + self._R_meas
-        K = np.linalg.solve(S, P[:n, :]).T  # P Hᵀ S⁻¹ with H = [I 0]
+        n, k = self.n, self.k
+        P, H = self._P, self._H
+        innov = y - self._z[:n] - self._Hg @ self._z[n : n + k]
+        PHt = P @ H.T
+        S = H @ PHt + self._R_meas
+        K = np.linalg.solve(S, PHt.T).T  # P Hᵀ S⁻¹
         self._z = self._z + K @ innov
         # Estimate projection onto the physical set (Simon, "Kalman filtering with state
         # constraints: a survey", IET Control Theory Appl. 4(8), 2010): a surface cannot act
         # reversed, so η ≥ 0; without it a saturated command (a constant regressor) lets η a + b
         # trade η < 0 against b, and a hard-over is read as a reversed surface.
-        eta = self._z[n::PARAMETERS_PER_SURFACE]
-        self._z[n::PARAMETERS_PER_SURFACE] = np.clip(eta, 0.0, ETA_MAX)
+        eta_at = slice(n + k, n + k + self.p, PARAMETERS_PER_SURFACE)
+        self._z[eta_at] = np.clip(self._z[eta_at], 0.0, ETA_MAX)
         # Joseph form: stays symmetric positive definite
-        IKH = np.eye(n + self.p)
-        IKH[:, :n] -= K
+        IKH = np.eye(P.shape[0]) - K @ H
         P = IKH @ P @ IKH.T + K @ self._R_meas @ K.T
         self._P = 0.5 * (P + P.T)
 
     def _current_estimate(self, t_s: float) -> SurfaceEstimate:
         assert self._z is not None and self._P is not None
-        n, m = self.n, self.m
-        th = self._z[n:].reshape(m, 3)
-        Pth = self._P[n:, n:]
+        m = self.m
+        theta = self._z[self._th]
+        th = theta.reshape(m, 3)
+        Pth = self._P[self._th, self._th]
         std = np.sqrt(np.clip(np.diag(Pth), 0.0, None)).reshape(m, 3)
         chi2 = np.empty(m)
         for i in range(m):
             sl = slice(3 * i, 3 * i + 3)
-            e = self._z[n:][sl] - self._theta0[sl]
+            e = theta[sl] - self._theta0[sl]
             chi2[i] = float(e @ np.linalg.solve(Pth[sl, sl], e))
         return SurfaceEstimate(
             t_s=t_s,
@@ -593,7 +701,7 @@ class SurfaceDiagnoser:
             or abs(est.offset_rad[i]) >= cfg.min_offset_rad
             or abs(est.float_gain[i]) >= cfg.min_float_gain
         )
-        if not (est.chi2[i] > cfg.chi2_threshold and big and est.eta_std[i] <= cfg.max_eta_std):
+        if not (big and est.eta_std[i] <= cfg.max_eta_std):
             return False
         # what would be declared must itself be a fault (not a loss of a few per cent)
         kind, eta, _ = self._classify(est, i)
@@ -608,6 +716,8 @@ class SurfaceDiagnoser:
         """
         cfg = self.config
         kind, eta, _ = self._classify(est, i)
+        if kind == "loss" and 1.0 - eta < cfg.min_eta_drop:
+            return False  # a declared fault is never withdrawn, nor re-declared as healthy
         if (kind == "floating") != (decl.kind == "floating"):
             return True
         d_eta = abs(eta - decl.eta)
@@ -618,30 +728,43 @@ class SurfaceDiagnoser:
         d_pos = abs(float(est.offset_rad[i]) - (decl.position_rad or 0.0))
         return d_pos > cfg.offset_change_rad and d_pos > cfg.offset_z * est.offset_std_rad[i]
 
+    def _window_chi2(self, chi2: np.ndarray) -> np.ndarray:
+        """The detection statistic: each surface's χ² averaged over the last ``window_s``."""
+        self._chi2_win[self._n_win % self._N_win] = chi2
+        self._n_win += 1
+        return self._chi2_win[: min(self._n_win, self._N_win)].mean(axis=0)
+
     def _decide(self, t_s: float, x: np.ndarray, est: SurfaceEstimate) -> Declaration | None:
         cfg = self.config
         assert self._t_first is not None
+        stat = self._window_chi2(est.chi2)
         if t_s < self._t_first + cfg.warmup_s - 1e-9:
             return None
         due = t_s - cfg.persistence_s + 1e-9
+        change_due = t_s - self._change_persistence + 1e-9
         fired: list[int] = []
         changed: list[int] = []
         for i in range(self.m):
             decl = self._declared.get(i)
             if decl is None:
-                holds = self._departs(est, i)
+                holds = stat[i] > cfg.chi2_threshold and self._departs(est, i)
                 self._onset[i] = _since(self._onset[i], t_s) if holds else None
                 if holds and self._onset[i] <= due:  # type: ignore[operator]
                     fired.append(i)
             else:
-                holds = est.eta_std[i] <= cfg.max_eta_std and self._differs(decl, est, i)
+                # hysteresis: a declared surface is re-declared only after a dwell, and only when
+                # its estimates differ significantly for change_persistence_s
+                settled = t_s >= decl.time_s + cfg.redeclare_dwell_s - 1e-9
+                holds = (
+                    settled and est.eta_std[i] <= cfg.max_eta_std and self._differs(decl, est, i)
+                )
                 self._change_onset[i] = _since(self._change_onset[i], t_s) if holds else None
-                if holds and self._change_onset[i] <= due:  # type: ignore[operator]
+                if holds and self._change_onset[i] <= change_due:  # type: ignore[operator]
                     changed.append(i)
         candidates = fired + changed
         if not candidates:
             return None
-        i = max(candidates, key=lambda j: est.chi2[j])
+        i = max(candidates, key=lambda j: stat[j])
         is_change = i in changed
         onset = self._change_onset[i] if is_change else self._onset[i]
         # a change was significant in itself: the offset needs no second significance test

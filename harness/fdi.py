@@ -18,10 +18,19 @@ import math
 import numpy as np
 
 from ftcsim.controllers.diagnosis import Declaration, DiagnosisConfig, SurfaceDiagnoser
+from ftcsim.harness.atmosphere import (
+    TURBULENCE_SCALE_FT,
+    DrydenParameters,
+    DrydenTurbulence,
+    dryden_parameters,
+    gust_input_matrix,
+)
 from ftcsim.harness.specs import SURFACES
 
 __all__ = [
     "build_diagnoser",
+    "design_gusts",
+    "GUST_STATES",
     "EstimateHistory",
     "declaration_event",
     "diagnosis_metrics",
@@ -44,15 +53,84 @@ ESTIMATE_COLUMNS = tuple(
 )
 
 
-def build_diagnoser(sc, ac, model) -> SurfaceDiagnoser:
-    """The scenario's diagnoser on the controller's nominal model.
+#: The estimator's gust states: the velocity and rotational gusts (stability axes).
+GUST_STATES = ("u_g_fps", "v_g_fps", "w_g_fps", "p_g_radps", "q_g_radps", "r_g_radps")
+
+
+def design_gusts(
+    design, altitude_ft: float, V_fps: float, span_ft: float, derivatives: dict[str, float]
+) -> dict[str, tuple]:
+    """The estimator's gust shaping filters for a design turbulence, at the nominal condition.
+
+    A pure function of the estimator's own tuning and the controller's nominal aircraft — never
+    of the scenario's ``mismatch.turbulence`` (the plant's air). Each gust is a first-order
+    Gauss–Markov process with the Dryden standard deviation (MIL-F-8785C 3.7.2, the stationary
+    covariance of :class:`~ftcsim.harness.atmosphere.DrydenTurbulence`'s forming filters) and its
+    correlation time: u_g, v_g, w_g with τ = L/V (the first-order form of the spectra that JSBSim's
+    ``milspec`` model also uses for v and w), p_g and q_g with τ = 4b/(πV), r_g with 3b/(πV) (the
+    break frequencies of their spectra; q_g and r_g are modelled as independent of w_g and v_g).
+    They enter the nominal model as the plant's gusts do
+    (:func:`ftcsim.harness.atmosphere.gust_input_matrix`: the negated aerodynamic derivative
+    columns), and the air data measure the velocity relative to the air,
+    y = x − [u_g v_g w_g 0 …].
 
     Parameters
     ----------
-    sc : Scenario
-        With ``diagnosis.kind == "estimator"``.
+    design : DesignTurbulence or None
+        The estimator's ``design_turbulence`` (None: still air, no gust states).
+    altitude_ft, V_fps, span_ft : float
+        The controller's nominal flight condition and span.
+    derivatives : dict
+        The nominal dimensional derivatives.
+
+    Returns
+    -------
+    dict
+        ``gust_input`` (8 × 6), ``gust_output`` (8 × 6), ``gust_sigma`` (6), ``gust_tau_s`` (6)
+        for :class:`~ftcsim.controllers.diagnosis.DiagnosisConfig` (all empty for None).
+    """
+    if design is None:
+        return {"gust_input": (), "gust_output": (), "gust_sigma": (), "gust_tau_s": ()}
+    if design.severity is not None:
+        par = dryden_parameters(design.severity, altitude_ft, V_fps, span_ft)
+    else:
+        L = TURBULENCE_SCALE_FT if design.length_ft is None else float(design.length_ft)
+        par = DrydenParameters(float(design.sigma_fps), L, float(V_fps), float(span_ft))
+    k = len(GUST_STATES)
+    F = gust_input_matrix(derivatives)
+    H = np.zeros((8, k))
+    H[0, 0] = H[1, 1] = H[2, 2] = -1.0
+    # the covariance needs no random draw: the generator is never stepped here
+    forming = DrydenTurbulence(par, 1.0, np.random.default_rng(0))
+    sigma = np.sqrt(np.diag(forming.stationary_covariance()))
+    tau_v = par.L_ft / par.V_fps
+    tau_pq = 4.0 * par.span_ft / (math.pi * par.V_fps)
+    tau_r = 3.0 * par.span_ft / (math.pi * par.V_fps)
+    return {
+        "gust_input": tuple(tuple(float(v) for v in row) for row in F),
+        "gust_output": tuple(tuple(float(v) for v in row) for row in H),
+        "gust_sigma": tuple(float(v) for v in sigma),
+        "gust_tau_s": (tau_v, tau_v, tau_v, tau_pq, tau_pq, tau_r),
+    }
+
+
+def build_diagnoser(diagnosis, actuators, period_s: float, ac, model) -> SurfaceDiagnoser:
+    """The scenario's diagnoser on the controller's nominal model.
+
+    It is given the estimator's own tuning section and the controller's own knowledge, not the
+    scenario: the plant's mismatch (turbulence, perturbed derivatives, sensors' true errors)
+    cannot reach it.
+
+    Parameters
+    ----------
+    diagnosis : EstimatorDiagnosis
+        The scenario's ``diagnosis`` section (its tuning and design turbulence).
+    actuators : tuple of ActuatorSpec
+        The controller's own actuators (travel and rate limits), elevator, aileron, rudder.
+    period_s : float
+        The control period, s.
     ac : Aircraft
-        The nominal aircraft (trim state, span): the controller's own knowledge.
+        The nominal aircraft (trim state, span, flight condition, derivatives).
     model : SDCModel
         The controller's nominal model.
 
@@ -61,7 +139,7 @@ def build_diagnoser(sc, ac, model) -> SurfaceDiagnoser:
     SurfaceDiagnoser
         Ready for the first measurement.
     """
-    d = sc.diagnosis
+    d = diagnosis
     x_trim = np.asarray(ac.trim_state, dtype=float)
     U0 = float(x_trim[0])
     half_span_ft = 0.5 * float(ac.data.geometry["span_ft"])
@@ -69,7 +147,11 @@ def build_diagnoser(sc, ac, model) -> SurfaceDiagnoser:
     S[0, 2] = 1.0 / U0  # elevator: α
     S[1, 3] = half_span_ft / U0  # ailerons: p b / (2 U0)
     S[2, 1] = 1.0 / U0  # rudder: β
-    acts = sc.actuator_specs()
+    acts = actuators
+    # the estimator's own design air at the nominal condition, never sc.mismatch (the plant's)
+    gusts = design_gusts(
+        d.design_turbulence, float(ac.altitude_ft), U0, 2.0 * half_span_ft, ac.derivatives
+    )
     cfg = DiagnosisConfig(
         measurement_sigma=d.measurement_sigma.values(),
         process_psd=d.process_psd.values(),
@@ -97,8 +179,12 @@ def build_diagnoser(sc, ac, model) -> SurfaceDiagnoser:
         offset_z=d.offset_z,
         eta_change=d.eta_change,
         offset_change_rad=d.offset_change_rad,
+        window_s=d.window_s,
+        change_persistence_s=d.change_persistence_s,
+        redeclare_dwell_s=d.redeclare_dwell_s,
+        **gusts,
     )
-    return SurfaceDiagnoser(model, cfg, sc.control_period_s)
+    return SurfaceDiagnoser(model, cfg, period_s)
 
 
 class EstimateHistory:
@@ -201,10 +287,18 @@ def diagnosis_metrics(events: list[dict], limits_rad: dict[str, float]) -> dict:
         ``final`` — the last declaration on that surface, scored alike (all None when nothing
         was declared); ``declarations``,
         ``changes``; ``false_alarms`` — declarations before any fault or on a surface with no
-        fault; ``missed`` — faults with no declaration on their surface.
+        fault (a loss with η = 1 is no fault); ``missed`` — faults with no declaration on their
+        surface; ``faults`` — how many faults there were to find.
     """
-    # surface faults only: an engine failure is not the estimator's to find
-    faults = {e["surface"]: e for e in events if e["kind"] == "fault_injected" and "surface" in e}
+    # surface faults only: an engine failure is not the estimator's to find; a "loss" with
+    # η = 1 changes nothing (a campaign's fault-free arm): declaring it is a false alarm
+    faults = {
+        e["surface"]: e
+        for e in events
+        if e["kind"] == "fault_injected"
+        and "surface" in e
+        and not (e.get("fault") == "loss" and e.get("eta", 0.0) >= 1.0)
+    }
     decls = [e for e in events if e["kind"] == "diagnosis_declared"]
     false_alarms = [
         d
@@ -218,6 +312,7 @@ def diagnosis_metrics(events: list[dict], limits_rad: dict[str, float]) -> dict:
         "false_alarms": len(false_alarms),
         "first_false_alarm_s": false_alarms[0]["time_s"] if false_alarms else None,
         "missed": sum(1 for s in faults if not any(d["surface"] == s for d in true_decls)),
+        "faults": len(faults),
         # the same keys whether or not anything was declared (None: no declaration)
         "first": dict.fromkeys((*_SCORE_KEYS, "delay_s")),
         "final": dict.fromkeys(_SCORE_KEYS),

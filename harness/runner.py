@@ -518,7 +518,11 @@ def run_scenario(
         plant = make_plant(sc, ac, frame=frame)
     if law is None:
         law = build_law(sc, model, x_trim)
-    diagnoser = build_diagnoser(sc, ac, model) if sc.diagnosis.kind == "estimator" else None
+    diagnoser = None
+    if sc.diagnosis.kind == "estimator":  # its own tuning and the nominal aircraft, no mismatch
+        diagnoser = build_diagnoser(
+            sc.diagnosis, sc.actuator_specs(), sc.control_period_s, ac, model
+        )
     flight = _Flight(sc, plant, law, model, x_trim, diagnoser)
     wall = 0.0
     try:

@@ -192,6 +192,27 @@ class AssumedDiagnosis(_Strict):
 _Frac = Annotated[float, Field(gt=0.0, lt=1.0)]
 
 
+class DesignTurbulence(_Strict):
+    """The turbulence the estimator is designed for (its own tuning, not the plant's air).
+
+    Either a MIL-F-8785C ``severity`` (σ from the exceedance table at the controller's nominal
+    altitude, L = 1,750 ft) or ``sigma_fps`` with an optional ``length_ft``. The harness turns it
+    into the estimator's gust shaping filters (:func:`ftcsim.harness.fdi.design_gusts`).
+    """
+
+    severity: Literal["light", "moderate", "severe"] | None = None
+    sigma_fps: Annotated[float, Field(gt=0.0, le=100.0)] | None = None
+    length_ft: Annotated[float, Field(gt=0.0, le=1e5)] | None = None
+
+    @model_validator(mode="after")
+    def _one_way(self) -> Self:
+        if (self.severity is None) == (self.sigma_fps is None):
+            raise ValueError("give either severity or sigma_fps (with an optional length_ft)")
+        if self.severity is not None and self.length_ft is not None:
+            raise ValueError("length_ft goes with sigma_fps; a severity uses MIL-F-8785C's 1750 ft")
+        return self
+
+
 class EstimatorDiagnosis(_Strict):
     """Diagnosis from the measurements (:mod:`ftcsim.controllers.diagnosis`), with its tuning.
 
@@ -240,6 +261,10 @@ class EstimatorDiagnosis(_Strict):
     offset_z: Annotated[float, Field(gt=0.0, le=100.0)] = 3.0
     eta_change: Annotated[float, Field(gt=0.0, le=1.0)] = 0.2
     offset_change_rad: Annotated[float, Field(gt=0.0, le=1.5)] = 0.03
+    design_turbulence: DesignTurbulence | None = None
+    window_s: Annotated[float, Field(ge=0.0, le=60.0)] = 0.0
+    change_persistence_s: Annotated[float, Field(ge=0.0, le=60.0)] | None = None
+    redeclare_dwell_s: Annotated[float, Field(ge=0.0, le=600.0)] = 0.0
 
 
 _DiagnosisSection = Annotated[AssumedDiagnosis | EstimatorDiagnosis, Field(discriminator="kind")]

@@ -63,7 +63,8 @@ def _replay(name: str, level: float, seed: int, flown: dict) -> list:
         flown[name] = run_scenario(_scenario(name, CLEAN), progress=False).recorder
     rec = flown[name]
     ac = dc8.cruise(None)
-    diag = build_diagnoser(sc, ac, ac.sdc_model(sc.model.sdc_variant))
+    model = ac.sdc_model(sc.model.sdc_variant)
+    diag = build_diagnoser(sc.diagnosis, sc.actuator_specs(), sc.control_period_s, ac, model)
     rng = np.random.default_rng(seed)
     for k in range(rec.n):
         y = rec.x[k] + level * SIGMA_REF * rng.standard_normal(8)

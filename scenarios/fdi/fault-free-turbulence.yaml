@@ -43,7 +43,15 @@ output:
   sample_times_s:
   - 30.0
 diagnosis:
+  # the estimator's own design: its sensors' grade (V, W from β, Δα: 0.001 rad x 824 ft/s) and
+  # the air it is designed for, never the plant's mismatch section below
   kind: estimator
+  measurement_sigma: {U_fps: 0.5, V_fps: 0.82, W_fps: 0.82, P_radps: 0.001, Q_radps: 0.001,
+                      R_radps: 0.001, theta_rad: 0.001, phi_rad: 0.001}
+  design_turbulence: {severity: moderate}
+  window_s: 2.0
+  change_persistence_s: 2.0
+  redeclare_dwell_s: 5.0
 mismatch:
   turbulence:
     severity: moderate

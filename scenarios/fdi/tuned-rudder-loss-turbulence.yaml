@@ -2,7 +2,7 @@ name: fdi-tuned-rudder-loss-turbulence
 description: 'The tuned rudder loss (t_f = 10 s, yaw-rate doublet from 10.5 s) with the diagnosis made
   from noisy measurements in moderate MIL-F-8785C turbulence (the Dryden model of the native plant, seeded):
   white noise of 0.001 rad/s on the rates, 0.001 rad on the angles and 0.5 ft/s on the airspeed. The estimator
-  keeps its shipped tuning.'
+  is tuned for its sensors and designed for moderate turbulence (gust states, a 2 s detection window).'
 plant:
   type: nonlinear
 model:
@@ -49,7 +49,15 @@ output:
   sample_times_s:
   - 30.0
 diagnosis:
+  # the estimator's own design: its sensors' grade (V, W from β, Δα: 0.001 rad x 824 ft/s) and
+  # the air it is designed for, never the plant's mismatch section below
   kind: estimator
+  measurement_sigma: {U_fps: 0.5, V_fps: 0.82, W_fps: 0.82, P_radps: 0.001, Q_radps: 0.001,
+                      R_radps: 0.001, theta_rad: 0.001, phi_rad: 0.001}
+  design_turbulence: {severity: moderate}
+  window_s: 2.0
+  change_persistence_s: 2.0
+  redeclare_dwell_s: 5.0
 mismatch:
   turbulence:
     severity: moderate

@@ -394,14 +394,17 @@ cases:
       - {name: peaks.phi_rad.value, atol: 0.01}
     columns: []
   - id: fdi-tuned-rudder-loss-turbulence
-    # the estimator in moderate turbulence with noisy sensors: it false-alarms and restarts the
-    # schedule (docs/fdi.md); compare how often, and the verdict
+    # the estimator in moderate turbulence with noisy sensors, designed for that air (gust states,
+    # 2 s window): one declaration, right surface and kind (docs/fdi.md); and the verdict
     scenario: ../fdi/tuned-rudder-loss-turbulence.yaml
     metrics:
       - status
       - verdict
       - diagnosis.declarations
       - diagnosis.false_alarms
+      - diagnosis.first.delay_s
+      - diagnosis.first.kind_ok
+      - {name: handling.load_factor.max.value, atol: 0.01}
     columns: []
   - id: fdi-fault-free-turbulence
     scenario: ../fdi/fault-free-turbulence.yaml
