@@ -663,13 +663,16 @@ class JSBSimPlant(Plant):
         if not self.fdm.run():
             raise JSBSimError(f"JSBSim stopped: {self._log.tail()}")
 
-    def advance(self, cmd_rad: np.ndarray, n_steps: int) -> None:
-        """Write the commands once, then run JSBSim ``n_steps`` times (the FCS holds them)."""
+    def advance(self, cmd_rad, n_steps: int) -> None:
+        """Write the commands once, then run JSBSim ``n_steps`` times (the FCS holds them).
+
+        ``cmd_rad``: three floats, any sequence (the runner's list is written as it is).
+        """
         c0, c1, c2 = self._cmd_nodes
-        d0, d1, d2 = cmd_rad.tolist() if isinstance(cmd_rad, np.ndarray) else cmd_rad
-        c0.set_double_value(float(d0))
-        c1.set_double_value(float(d1))
-        c2.set_double_value(float(d2))
+        d0, d1, d2 = cmd_rad
+        c0.set_double_value(d0)
+        c1.set_double_value(d1)
+        c2.set_double_value(d2)
         run = self.fdm.run
         if self._gusts and self._gusts[0].time_s < self.fdm.get_sim_time() + n_steps * self.dt_s:
             for _ in range(n_steps):  # a gust starts inside this period: step by step

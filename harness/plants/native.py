@@ -212,6 +212,12 @@ class NativePlant(Plant):
         x[:3] -= self._body_wind(x, self._air.wind_ned)
         return x
 
+    def sample(self) -> list[float]:
+        """State, surfaces and extras as plain floats (see :class:`Plant`); still air: no copies."""
+        if self._air is not None:
+            return super().sample()
+        return self._x.tolist() + list(self._layer.position_rad)
+
     def extra_outputs(self) -> dict[str, float]:
         """In moving air: the ground-relative velocity and the wind (stability axes)."""
         if self._air is None:
