@@ -46,13 +46,14 @@ The air. In turbulence the gusts' forces and moments enter the same residuals as
 Left to white process noise, the filter reads them as effectiveness changes (a gust that happens
 to correlate with a command over a second moves η̂). With a design turbulence the filter carries
 k gust states g, each a first-order Gauss–Markov shaping filter (a stationary σ and a correlation
-time: the Dryden σ and L/V, Hoblit, *Gust Loads on Aircraft*, AIAA 1988, ch. 3; MIL-F-8785C
-3.7.2), entering the model as the aerodynamics see them, ẋ = … + F_g g, and the air data as
+time: the Dryden σ and L/V, MIL-F-8785C 3.7.2; Hoblit, *Gust Loads on Aircraft*, AIAA 1988),
+entering the model as the aerodynamics see them, ẋ = … + F_g g, and the air data as
 y = x + H_g g (air-relative velocity); x is then the ground-relative state. This is the
 augmented-state treatment of coloured process noise (Bryson & Henrikson, "Estimation using
 sampled data containing sequentially correlated noise", J. Spacecraft 5(6), 1968; Gelb, *Applied
-Optimal Estimation*, MIT Press 1974, §4.5), as used for wind estimation in aircraft parameter
-identification (Klein & Morelli, *Aircraft System Identification*, AIAA 2006, ch. 11). A gust is
+Optimal Estimation*, MIT Press 1974), as aircraft parameter estimation in turbulence does
+(Jategaonkar, *Flight Vehicle System Identification*, AIAA 2006; Klein & Morelli, *Aircraft
+System Identification*, AIAA 2006). A gust is
 coloured with a time constant of seconds and uncorrelated with the commands, so the filter
 separates it from an effectiveness that scales the command. The caller computes F_g, H_g and the
 shaping filters from its own design turbulence (never the plant's air).
@@ -80,9 +81,9 @@ Decision logic (per surface, evaluated at every control step)
    estimate is the maximum-likelihood estimate of the change, so χ²_i is its generalized
    likelihood ratio against "healthy" (Willsky & Jones, "A generalized likelihood ratio approach
    to the detection and estimation of jumps in linear systems", IEEE TAC 21(1), 1976), and the
-   window mean is the moving-window form of that test (Basseville & Nikiforov, *Detection of
-   Abrupt Changes*, Prentice Hall 1993, §2.4 and §7.2): an excursion a gust causes for a fraction
-   of the window does not fire it, a fault that persists does.
+   window mean is the finite-moving-window form of that test (Basseville & Nikiforov, *Detection
+   of Abrupt Changes*, Prentice Hall 1993): an excursion a gust causes for a fraction of the
+   window does not fire it, a fault that persists does.
 2. *Persistence.* The condition must hold without interruption for ``persistence_s``, which
    trades detection delay against false alarms (Basseville & Nikiforov).
    No decision is taken during ``warmup_s`` after the first measurement (the filter's transient).

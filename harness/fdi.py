@@ -188,27 +188,43 @@ def build_diagnoser(diagnosis, actuators, period_s: float, ac, model) -> Surface
 
 
 class EstimateHistory:
-    """The diagnoser's estimates, one row per control sample (preallocated)."""
+    """The diagnoser's estimates, one row per control sample (preallocated).
+
+    With a design turbulence the filter's gust estimates follow (``gust_hat_<state>``, stability
+    axes; the recorder's ``wind_*_fps`` are the plant's truth to compare them with).
+    """
 
     def __init__(self, capacity: int) -> None:
-        self._buf = np.full((capacity, len(ESTIMATE_COLUMNS)), np.nan)
+        self._capacity = capacity
+        self._buf: np.ndarray | None = None
+        self._names: tuple[str, ...] = ESTIMATE_COLUMNS
         self.n = 0
 
     def append(self, diag: SurfaceDiagnoser) -> None:
         """Store the diagnoser's current estimate (NaN before its first measurement)."""
+        if self._buf is None:
+            gusts = tuple(f"gust_hat_{g}" for g in GUST_STATES[: diag.k])
+            self._names = ESTIMATE_COLUMNS + gusts
+            self._buf = np.full((self._capacity, len(self._names)), np.nan)
         e = diag.estimate
         if e is not None:
             self._buf[self.n] = np.concatenate(
-                [e.eta, e.eta_std, e.offset_rad, e.offset_std_rad, e.float_gain, e.chi2]
+                [
+                    *(e.eta, e.eta_std, e.offset_rad, e.offset_std_rad, e.float_gain, e.chi2),
+                    diag.gust_estimate,
+                ]
             )
         self.n += 1
 
     def columns(self, n: int) -> dict[str, np.ndarray]:
         """The first ``n`` rows by column name (NaN where no estimate was made)."""
-        rows = self._buf[:n]
+        buf = self._buf
+        if buf is None:
+            buf = np.full((self._capacity, len(self._names)), np.nan)
+        rows = buf[:n]
         if rows.shape[0] < n:  # pragma: no cover - the runner appends once per sample
             raise ValueError("estimate history shorter than the record")
-        return {name: rows[:, j].copy() for j, name in enumerate(ESTIMATE_COLUMNS)}
+        return {name: rows[:, j].copy() for j, name in enumerate(self._names)}
 
 
 def declaration_event(decl: Declaration) -> dict:

@@ -33,7 +33,10 @@ _RIGHT = (
 _EVENT_STYLE = {
     "fault_injected": ("tab:red", "-", "fault"),
     "diagnosis": ("tab:orange", "--", "diagnosis"),
-    "diagnosis_declared": ("tab:purple", "-", "detection (estimator)"),
+    # the estimator's declarations (its belief) are dashed and apart from the fault (the truth):
+    # the first on a surface thick, a changed one thin and dotted
+    "diagnosis_declared": ("teal", "--", "declared (estimator)"),
+    "diagnosis_redeclared": ("teal", ":", "re-declared (estimator)"),
     "iterate": ("0.6", ":", "Kleinman iterate"),
     "converged": ("tab:green", "-.", "t_fc"),
     "switch": ("tab:green", "-.", "t_fc"),  # direct and ideal switch laws at t_fc
@@ -45,12 +48,19 @@ _EVENT_STYLE = {
 
 def mark_events(ax, events: list[dict]) -> None:
     """Draw vertical lines at the fault, diagnosis, iterate and convergence instants."""
+    # with the estimator the law's "diagnosis" is its declaration: drawn once, as the declaration
+    declared = {ev["time_s"] for ev in events if ev["kind"] == "diagnosis_declared"}
     for ev in events:
-        style = _EVENT_STYLE.get(ev["kind"])
+        kind = ev["kind"]
+        if kind == "diagnosis" and ev["time_s"] in declared:
+            continue
+        if kind == "diagnosis_declared" and ev.get("changed"):
+            kind = "diagnosis_redeclared"
+        style = _EVENT_STYLE.get(kind)
         if style is None or not ev.get("hurwitz", True):  # a rejected iterate was never flown
             continue
         color, ls, label = style
-        lw = 1.6 if ev["kind"] in ("diverged", "failed", "diagnosis_declared") else 1.0
+        lw = 1.6 if kind in ("diverged", "failed", "diagnosis_declared") else 1.0
         ax.axvline(ev["time_s"], color=color, ls=ls, lw=lw, label=label, zorder=0)
 
 

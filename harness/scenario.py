@@ -216,9 +216,12 @@ class DesignTurbulence(_Strict):
 class EstimatorDiagnosis(_Strict):
     """Diagnosis from the measurements (:mod:`ftcsim.controllers.diagnosis`), with its tuning.
 
-    The defaults suit clean sensors; give ``measurement_sigma`` (and, in turbulence,
-    ``process_psd``) to match the sensors and the atmosphere. ``accommodation.t_fdi_s`` is not
-    used: the accommodation starts when the decision rule fires.
+    The defaults suit clean sensors in still air. For real sensors give ``measurement_sigma``
+    (their grade); for turbulence ``design_turbulence`` (the air the estimator is designed for:
+    gust states in the filter) with a detection window ``window_s`` and the re-declaration
+    hysteresis ``change_persistence_s``, ``redeclare_dwell_s``. All of it is the estimator's own
+    design: it never reads ``mismatch`` (the plant's air and sensors). ``accommodation.t_fdi_s``
+    is not used: the accommodation starts when the decision rule fires.
     """
 
     kind: Literal["estimator"]

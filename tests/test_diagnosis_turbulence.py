@@ -9,6 +9,7 @@ air data: the velocity relative to the air, with white noise at the sensors' gra
 from __future__ import annotations
 
 import copy
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -28,6 +29,7 @@ from ftcsim.harness.fdi import design_gusts
 from ftcsim.harness.plants.native import rk4_step
 from ftcsim.harness.scenario import DesignTurbulence, EstimatorDiagnosis, parse_scenario
 
+ROOT = Path(__file__).resolve().parents[1]
 RATE_HZ = 60.0
 SUB = 2
 AC = dc8.cruise(None)
@@ -222,6 +224,88 @@ def test_the_runner_hands_the_estimator_its_own_tuning_never_the_plant_air(monke
         # nothing of the scenario but the estimator's section, the actuators and the period
         assert all(not hasattr(a, "mismatch") for a in args)
         assert args[3].derivatives == AC.derivatives  # the nominal aircraft, unperturbed
+        cols = res.recorder.columns()  # the filter's gust estimates are recorded
+        assert np.isfinite(cols["gust_hat_v_g_fps"]).all()
     # the configuration is the same whatever the plant's air and derivatives
     assert len(configs) == 2 and configs[0] == configs[1]
     assert configs[0].gust_sigma[0] == pytest.approx(turbulence_sigma_fps("moderate", 33000.0))
+
+
+def _record(sample: int, severity: str, eta: float, diagnosis: dict) -> dict:
+    return {
+        "sample": sample,
+        "plant": "nonlinear",
+        "strategy": "npa",
+        "verdict": "pass",
+        "values": {"mismatch.turbulence.severity": severity, "faults[0].eta": eta},
+        "metrics": {"t_end_s": 30.0, "diagnosis": diagnosis},
+    }
+
+
+def _diag(declared: bool, faults: int, false_alarms: int, delay: float | None = None) -> dict:
+    first = {"surface_ok": declared, "kind_ok": declared, "delay_s": delay}
+    return {"faults": faults, "false_alarms": false_alarms, "declarations": int(declared),
+            "first": first}  # fmt: skip
+
+
+def test_the_campaign_report_tabulates_detection_and_false_alarms_per_cell():
+    from ftcsim.harness.campaign.report import _diagnosis_section, _groups
+    from ftcsim.harness.campaign.spec import campaign_from_raw
+
+    campaign = campaign_from_raw(
+        {
+            "name": "c",
+            "description": "d",
+            "scenario": "base.yaml",
+            "vary": [
+                {
+                    "path": "mismatch.turbulence.severity",
+                    "label": "air",
+                    "dist": "grid",
+                    "values": ["light", "severe"],
+                },
+                {"path": "faults[0].eta", "label": "eta", "dist": "grid", "values": [0.0, 1.0]},
+            ],
+        },
+        ROOT,
+    )
+    records = [
+        _record(0, "light", 0.0, _diag(True, 1, 0, 1.2)),
+        _record(1, "light", 0.0, _diag(True, 1, 0, 1.4)),
+        _record(2, "severe", 1.0, _diag(False, 0, 3)),
+        _record(3, "severe", 0.0, _diag(False, 1, 1)),
+    ]
+    lines = _diagnosis_section(campaign, _groups(records))
+    rows = [line for line in lines if line.startswith("| npa")]
+    assert rows[0] == "| npa | light · 0 | 2 | 2/2 | 1.30 [1.20, 1.40] | 2/2 | 1.0 | 0 in 1.0 min |"
+    assert rows[1] == "| npa | severe · 1 | 1 | — | — | — | — | 3 in 0.5 min |"
+    assert rows[2] == "| npa | severe · 0 | 1 | 0/1 | — | — | 0.0 | 1 in 0.5 min |"
+    # runs without the estimator have no such section
+    for r in records:
+        del r["metrics"]["diagnosis"]
+    assert _diagnosis_section(campaign, _groups(records)) == []
+
+
+def test_the_run_figure_draws_declarations_apart_from_the_fault():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from ftcsim.harness.plots import mark_events
+
+    fig, ax = plt.subplots()
+    events = [
+        {"time_s": 10.0, "kind": "fault_injected"},
+        {"time_s": 10.7, "kind": "diagnosis_declared", "changed": False},
+        {"time_s": 10.7, "kind": "diagnosis"},  # the law's, at the declaration: not drawn twice
+        {"time_s": 20.0, "kind": "diagnosis_declared", "changed": True},
+        {"time_s": 20.0, "kind": "diagnosis"},
+    ]
+    mark_events(ax, events)
+    styles = {line.get_label(): (line.get_color(), line.get_linestyle()) for line in ax.lines}
+    assert len(ax.lines) == 3
+    assert styles["fault"] != styles["declared (estimator)"]
+    assert styles["declared (estimator)"] != styles["re-declared (estimator)"]
+    assert styles["declared (estimator)"][1] == "--" and styles["fault"][1] == "-"
+    plt.close(fig)

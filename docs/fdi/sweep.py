@@ -5,6 +5,8 @@ Usage (from the repository root; a few minutes on one core)::
     python3 docs/fdi/sweep.py            # detection delay / false alarms vs noise, the figure
     python3 docs/fdi/sweep.py --npa      # NPA with the estimator vs the assumed diagnosis
     python3 docs/fdi/sweep.py --estimates  # docs/fdi/estimates.png: η̂ and b̂ of the rudder
+    python3 docs/fdi/sweep.py --turbulence # delay / false alarms vs noise in each severity
+    python3 docs/fdi/sweep.py --air        # docs/fdi/air.png: η̂ and the gust estimate in the air
 
 Method. Each case is flown once with the nominal law and no accommodation (before its first
 declaration the estimator does not change the loop, so the detection instant is the same as in
@@ -13,6 +15,13 @@ deviation k·σ_ref per state (σ_ref: 0.05 ft/s on U, V, W, 2e-4 rad/s on p, q,
 an air-data/inertial grade unit) and replayed through the diagnoser, told that noise level,
 for several seeds. The delay is the first declaration on the faulty surface after the fault; a
 false alarm is any declaration in the fault-free run (60 s each).
+
+``--turbulence`` does the same in the air: the campaign base
+(scenarios/campaigns/base/diagnosis-turbulence.yaml, 30 s, rudder lost at 10 s or not at all) is
+flown once per plant severity with noise-free sensors and no accommodation; its air-relative
+measured state is replayed through the estimator of that base (designed for moderate turbulence,
+told the sensors' grade σ_s: 0.5 ft/s on U, 0.82 ft/s on V and W, 1e-3 rad/s, 1e-3 rad) with white
+noise of k·σ_s, 3 noise seeds per level.
 """
 
 from __future__ import annotations
@@ -140,6 +149,103 @@ def npa() -> int:
     return 0
 
 
+GRADE = np.array([0.5, 0.82, 0.82, 1e-3, 1e-3, 1e-3, 1e-3, 1e-3])
+TURB_LEVELS = (1.0, 4.0)
+TURB_SEEDS = (1, 2)
+BASE = ROOT / "scenarios" / "campaigns" / "base" / "diagnosis-turbulence.yaml"
+
+
+def _turbulent_flight(severity: str, eta: float):
+    """The base flown in ``severity`` with clean sensors and no accommodation: its record."""
+    raw = copy.deepcopy(load_yaml_file(BASE, "scenario file"))
+    raw["mismatch"]["turbulence"]["severity"] = severity
+    raw["mismatch"].pop("sensors")
+    raw["faults"][0]["eta"] = eta
+    raw["accommodation"]["strategy"] = "none"
+    raw["diagnosis"] = {"kind": "assumed"}
+    return run_scenario(parse_scenario(raw, base_dir=BASE.parent), progress=False).recorder
+
+
+def turbulence() -> int:
+    """Print the delay / false-alarm table against plant severity and noise (docs/fdi.md)."""
+    est = parse_scenario(load_yaml_file(BASE, "scenario file"), base_dir=BASE.parent)
+    ac = dc8.cruise(None)
+    model = ac.sdc_model(est.model.sdc_variant)
+    args = (est.diagnosis, est.actuator_specs(), est.control_period_s, ac, model)
+    print("| plant turbulence | noise k | detected | delay (s), mean [min, max] | false alarms |")
+    print("|---|---|---|---|---|")
+    for severity in ("light", "moderate", "severe"):
+        faulty, clean = _turbulent_flight(severity, 0.0), _turbulent_flight(severity, 1.0)
+        for level in TURB_LEVELS:
+            delays, fa, minutes = [], 0, 0.0
+            for seed in TURB_SEEDS:
+                for rec, is_faulty in ((faulty, True), (clean, False)):
+                    diag = build_diagnoser(*args)
+                    rng = np.random.default_rng(seed)
+                    for k in range(rec.n):
+                        y = rec.x[k] + level * GRADE * rng.standard_normal(8)
+                        diag.step(rec.t_s[k], y, rec.cmd_rad[k - 1] if k else None)
+                    decls = diag.declarations
+                    if is_faulty:
+                        fa += sum(1 for d in decls if d.time_s < 10.0 or d.surface != 2)
+                        hit = [d for d in decls if d.time_s >= 10.0 and d.surface == 2]
+                        if hit:
+                            delays.append(hit[0].time_s - 10.0)
+                        minutes += 10.0 / 60.0
+                    else:
+                        fa += len(decls)
+                        minutes += rec.t_s[rec.n - 1] / 60.0
+            d = f"{np.mean(delays):.2f} [{min(delays):.2f}, {max(delays):.2f}]" if delays else "—"
+            print(
+                f"| {severity} | {level:g} | {len(delays)}/{len(TURB_SEEDS)} | {d} | "
+                f"{fa} in {minutes:.1f} min |"
+            )
+            sys.stdout.flush()
+    return 0
+
+
+def air() -> int:
+    """Draw the rudder's η̂ and the estimated against the true side gust in moderate air."""
+    fig, axes = plt.subplots(2, 1, figsize=(7, 5.2), sharex=True)
+    for name, colour in (
+        ("tuned-rudder-loss-turbulence", "tab:blue"),
+        ("fault-free-turbulence", "tab:gray"),
+    ):
+        raw = load_yaml_file(ROOT / "scenarios" / "fdi" / f"{name}.yaml", "scenario file")
+        res = run_scenario(parse_scenario(raw, base_dir=ROOT / "scenarios" / "fdi"), False)
+        c = res.recorder.columns()
+        t, eta, sd = c["t_s"], c["eta_hat_dr"], c["eta_std_dr"]
+        axes[0].plot(t, eta, color=colour, lw=1.0, label=f"{name}: rudder η̂")
+        axes[0].fill_between(t, eta - 2 * sd, eta + 2 * sd, color=colour, alpha=0.15, lw=0)
+        decl = [e["time_s"] for e in res.events if e["kind"] == "diagnosis_declared"]
+        axes[0].plot(decl, [1.35] * len(decl), "v", color="teal", ms=7, ls="none",
+                     label="declared (estimator)" if decl else None)  # fmt: skip
+        if name.startswith("tuned"):
+            axes[1].plot(t, c["wind_V_fps"], color="k", lw=0.8, label="true side gust (plant)")
+            axes[1].plot(t, c["gust_hat_v_g_fps"], color="tab:orange", lw=1.0,
+                         label="estimated v̂_g (filter)")  # fmt: skip
+    for ax in axes:
+        ax.axvline(
+            10.0,
+            color="tab:red",
+            lw=1.0,
+            label="rudder lost (truth, 10 s)" if ax is axes[0] else None,
+        )
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=7, loc="center right", framealpha=0.9)
+    axes[1].legend(fontsize=7, loc="lower left")
+    axes[0].set_ylim(-0.3, 1.45)
+    axes[0].set_ylabel("rudder η̂ (± 2σ)")
+    axes[1].set_ylabel("side gust (ft/s)")
+    axes[1].set_xlabel("time (s)")
+    axes[0].set_title(
+        "Moderate turbulence, noisy sensors: the estimator designed for the air", fontsize=9
+    )
+    fig.tight_layout()
+    fig.savefig(HERE / "air.png", dpi=110)
+    return 0
+
+
 def main() -> int:
     """Print the table rows of docs/fdi.md and write the delay figure."""
     flown: dict = {}
@@ -175,4 +281,8 @@ def main() -> int:
 if __name__ == "__main__":
     if "--npa" in sys.argv[1:]:
         raise SystemExit(npa())
+    if "--turbulence" in sys.argv[1:]:
+        raise SystemExit(turbulence())
+    if "--air" in sys.argv[1:]:
+        raise SystemExit(air())
     raise SystemExit(estimates() if "--estimates" in sys.argv[1:] else main())

@@ -511,6 +511,7 @@ def write_outputs(store: CampaignStore) -> Written:
     lines = _header(campaign, manifest, records)
     lines += _pass_rate_section(groups, written)
     lines += _paired_metric_section(groups, campaign.report.metric, campaign.report.sense)
+    lines += _diagnosis_section(campaign, groups)
     if campaign.vary:
         _figure_pass_rate(campaign, groups, figures / "pass_rate.png")
         lines += [
@@ -677,6 +678,58 @@ def _paired_metric_section(groups: list[_Group], metric: str, sense: str) -> lis
         "",
         "| strategy | against | samples | median difference | range | samples where it is better |",
         "|---|---|---|---|---|---|",
+        *rows,
+        "",
+    ]
+
+
+def _diagnosis_section(campaign: Campaign, groups: list[_Group]) -> list[str]:
+    """Detection, isolation and false alarms of the estimator per grid cell (when it flew).
+
+    A run's ``diagnosis`` metrics (:func:`ftcsim.harness.fdi.diagnosis_metrics`): detected when
+    its first true declaration is on the faulty surface, the delay from the fault, the kind right,
+    and every false alarm (a declaration with no fault on its surface, or before the fault) over
+    the flown time.
+    """
+    grid = [v for v in campaign.vary if v.is_grid]
+    rows = []
+    for g in groups:
+        runs = [r for r in g.records if isinstance(r.get("metrics", {}).get("diagnosis"), dict)]
+        cells: dict[tuple, list[dict]] = {}
+        for r in runs:
+            key = tuple(_short(r["values"].get(v.path)) for v in grid)
+            cells.setdefault(key, []).append(r)
+        for key, rs in cells.items():
+            diag = [r["metrics"]["diagnosis"] for r in rs]
+            faulty = [d for d in diag if d.get("faults", 1)]
+            hit = [d for d in faulty if d["first"].get("surface_ok")]
+            delays = [d["first"]["delay_s"] for d in hit]
+            kind_ok = sum(1 for d in hit if d["first"].get("kind_ok"))
+            alarms = sum(d["false_alarms"] for d in diag)
+            minutes = sum(float(r["metrics"].get("t_end_s") or 0.0) for r in rs) / 60.0
+            decl = [d["declarations"] for d in faulty]
+            delay = (
+                f"{np.mean(delays):.2f} [{min(delays):.2f}, {max(delays):.2f}]" if delays else "—"
+            )
+            rows.append(
+                f"| {g.label} | {' · '.join(key)} | {len(rs)} | "
+                f"{f'{len(hit)}/{len(faulty)}' if faulty else '—'} | {delay} | "
+                f"{f'{kind_ok}/{len(hit)}' if hit else '—'} | "
+                f"{f'{np.mean(decl):.1f}' if decl else '—'} | {alarms} in {minutes:.1f} min |"
+            )
+    if not rows:
+        return []
+    names = " · ".join(v.name for v in grid) or "all"
+    return [
+        "## Diagnosis from the measurements",
+        "",
+        "Per cell: runs with a fault detected on the right surface, the delay of the first such "
+        "declaration (mean [min, max]), the kind right, declarations per faulty run, and false "
+        "alarms (no fault on the surface, or before the fault) over the flown time.",
+        "",
+        f"| strategy | {names} | runs | detected | delay (s) | kind right | declarations "
+        "| false alarms |",
+        "|---|---|---|---|---|---|---|---|",
         *rows,
         "",
     ]

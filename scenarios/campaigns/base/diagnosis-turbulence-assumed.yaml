@@ -1,0 +1,47 @@
+name: campaign-diagnosis-turbulence-assumed
+description: >-
+  campaign-diagnosis-turbulence (base/diagnosis-turbulence.yaml) with the paper's assumed
+  diagnosis instead of the estimator: the exact faulty pair handed over at t_f + 1 s. Everything
+  else is the same file, line for line.
+plant:
+  type: nonlinear
+model:
+  sdc_variant: consistent
+controller:
+  law: fpre
+  Q_outputs: [1.0e-4, 10.0, 10.0, 100.0]
+  R: [1.0, 1.0, 1.0]
+  backend: compiled
+  rate_hz: 60.0
+accommodation:
+  strategy: npa
+  t_fdi_s: 1.0
+  t_e_s: 0.5
+  tolerance: 1.0e-05
+  max_iter: 50
+faults:
+  - surface: rudder
+    kind: loss
+    eta: 0.0
+    time_s: 10.0
+initial: {dU_fps: 5.0, V_fps: 5.0, W_fps: 5.0, P_radps: 0.02, Q_radps: 0.01, R_radps: 0.01,
+          phi_rad: 0.05}
+reference: {kind: doublet, output: R_radps, amplitude: 0.02, time_s: 10.5, width_s: 3.0}
+duration_s: 30.0
+output:
+  figure: false
+  steady_window_s: 5.0
+mismatch:
+  turbulence: {severity: moderate}
+  sensors:
+    P_radps: {noise_sigma: 0.001}
+    Q_radps: {noise_sigma: 0.001}
+    R_radps: {noise_sigma: 0.001}
+    beta_rad: {noise_sigma: 0.001}
+    dalpha_rad: {noise_sigma: 0.001}
+    phi_rad: {noise_sigma: 0.001}
+    theta_rad: {noise_sigma: 0.001}
+    airspeed_fps: {noise_sigma: 0.5}
+  seed: 1
+diagnosis:
+  kind: assumed
