@@ -31,6 +31,7 @@ __all__ = [
     "build_diagnoser",
     "design_gusts",
     "GUST_STATES",
+    "GUST_COLUMNS",
     "EstimateHistory",
     "declaration_event",
     "diagnosis_metrics",
@@ -55,6 +56,8 @@ ESTIMATE_COLUMNS = tuple(
 
 #: The estimator's gust states: the velocity and rotational gusts (stability axes).
 GUST_STATES = ("u_g_fps", "v_g_fps", "w_g_fps", "p_g_radps", "q_g_radps", "r_g_radps")
+#: timeseries.csv columns of the gust estimates (with a design turbulence only).
+GUST_COLUMNS = tuple(f"gust_hat_{g}" for g in GUST_STATES)
 
 
 def design_gusts(
@@ -203,8 +206,7 @@ class EstimateHistory:
     def append(self, diag: SurfaceDiagnoser) -> None:
         """Store the diagnoser's current estimate (NaN before its first measurement)."""
         if self._buf is None:
-            gusts = tuple(f"gust_hat_{g}" for g in GUST_STATES[: diag.k])
-            self._names = ESTIMATE_COLUMNS + gusts
+            self._names = ESTIMATE_COLUMNS + GUST_COLUMNS[: diag.k]
             self._buf = np.full((self._capacity, len(self._names)), np.nan)
         e = diag.estimate
         if e is not None:

@@ -248,9 +248,11 @@ def recorded_columns(plant: str, estimator: bool = False, sc=None) -> frozenset[
 
         names.update(EXTRA_NAMES)
     if estimator:
-        from ftcsim.harness.fdi import ESTIMATE_COLUMNS
+        from ftcsim.harness.fdi import ESTIMATE_COLUMNS, GUST_COLUMNS
 
         names.update(ESTIMATE_COLUMNS)
+        if sc is not None and getattr(sc.diagnosis, "design_turbulence", None) is not None:
+            names.update(GUST_COLUMNS)
     if sc is not None and sc.mismatch.air_spec().active:
         from ftcsim.harness.atmosphere import ATMOSPHERE_COLUMNS
 
