@@ -6,6 +6,7 @@ Usage (from the repository root; a few minutes on one core)::
     python3 docs/fdi/sweep.py --npa      # NPA with the estimator vs the assumed diagnosis
     python3 docs/fdi/sweep.py --estimates  # docs/fdi/estimates.png: η̂ and b̂ of the rudder
     python3 docs/fdi/sweep.py --turbulence # delay / false alarms vs noise in each severity
+    python3 docs/fdi/sweep.py --turbulence --design severe  # the estimator designed for severe air
     python3 docs/fdi/sweep.py --air        # docs/fdi/air.png: η̂ and the gust estimate in the air
 
 Method. Each case is flown once with the nominal law and no accommodation (before its first
@@ -166,9 +167,15 @@ def _turbulent_flight(severity: str, eta: float):
     return run_scenario(parse_scenario(raw, base_dir=BASE.parent), progress=False).recorder
 
 
-def turbulence() -> int:
-    """Print the delay / false-alarm table against plant severity and noise (docs/fdi.md)."""
-    est = parse_scenario(load_yaml_file(BASE, "scenario file"), base_dir=BASE.parent)
+def turbulence(design: str | None = None) -> int:
+    """Print the delay / false-alarm table against plant severity and noise (docs/fdi.md).
+
+    ``design``: the estimator's design severity instead of the base's (``--design severe``).
+    """
+    raw = copy.deepcopy(load_yaml_file(BASE, "scenario file"))
+    if design is not None:
+        raw["diagnosis"]["design_turbulence"] = {"severity": design}
+    est = parse_scenario(raw, base_dir=BASE.parent)
     ac = dc8.cruise(None)
     model = ac.sdc_model(est.model.sdc_variant)
     args = (est.diagnosis, est.actuator_specs(), est.control_period_s, ac, model)
@@ -282,7 +289,10 @@ if __name__ == "__main__":
     if "--npa" in sys.argv[1:]:
         raise SystemExit(npa())
     if "--turbulence" in sys.argv[1:]:
-        raise SystemExit(turbulence())
+        argv = sys.argv[1:]
+        raise SystemExit(
+            turbulence(argv[argv.index("--design") + 1] if "--design" in argv else None)
+        )
     if "--air" in sys.argv[1:]:
         raise SystemExit(air())
     raise SystemExit(estimates() if "--estimates" in sys.argv[1:] else main())
