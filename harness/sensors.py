@@ -183,9 +183,11 @@ class SensorLayer:
         self.spec = spec
         self.n_delay = n
         chans = [spec.channel(c) for c in CHANNELS]
-        self._sigma = np.array([c.noise_sigma for c in chans])
-        self._bias = np.array([c.bias for c in chans])
-        self._quantum = [c.quantum for c in chans]
+        # plain floats: eight additions in Python beat three numpy operations on eight values
+        # (the same IEEE operations in the same order: the same bits)
+        self._sigma = [float(c.noise_sigma) for c in chans]
+        self._bias = [float(c.bias) for c in chans]
+        self._quantized = [(i, c.quantum) for i, c in enumerate(chans) if c.quantum > 0.0]
         # the scenario's sensor stream (purpose 2; the turbulence has 1): independent of the air
         self._rng = np.random.Generator(np.random.PCG64(np.random.SeedSequence([spec.seed, 2])))
         self._line: deque[list[float]] = deque(maxlen=n + 1)
@@ -219,11 +221,13 @@ class SensorLayer:
         if not self._line:
             self.reset(x_true)
         self._line.append(self.true_channels(x_true))
-        delayed = np.array(self._line[0])
-        y = (delayed + self._bias + self._sigma * self._rng.standard_normal(8)).tolist()
-        for i, q in enumerate(self._quantum):
-            if q > 0.0:
-                y[i] = q * round(y[i] / q)
+        noise = self._rng.standard_normal(8).tolist()  # all eight drawn, every sample
+        y = [
+            (s + b) + sigma * nu
+            for s, b, sigma, nu in zip(self._line[0], self._bias, self._sigma, noise, strict=True)
+        ]
+        for i, q in self._quantized:
+            y[i] = q * round(y[i] / q)
         U, V, W = state_from_air_data(y[0], y[1], y[2])
         return Measurement(x=[U, V, W, *y[3:8]], channels=y)
 
