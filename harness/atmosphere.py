@@ -60,6 +60,7 @@ __all__ = [
     "gust_profile",
     "ned_to_body",
     "wind_azimuth_rad",
+    "jsbsim_turbulence_seed",
     "gust_input_matrix",
     "stream",
     "AirMass",
@@ -477,6 +478,22 @@ def gust_input_matrix(derivatives: dict[str, float]) -> np.ndarray:
 def stream(seed: int, purpose: int) -> np.random.Generator:
     """The scenario's independent random stream ``purpose`` (1 turbulence, 2 sensors)."""
     return np.random.Generator(np.random.PCG64(np.random.SeedSequence([int(seed), purpose])))
+
+
+_MINSTD_MODULUS = 2**31 - 1  # JSBSim's generator: libstdc++'s minstd_rand0, x <- 16807 x mod m
+
+
+def jsbsim_turbulence_seed(seed: int) -> int:
+    """JSBSim's ``atmosphere/randomseed`` for the scenario's ``seed``: in 1 .. 2³¹ − 2.
+
+    JSBSim's engine (``std::default_random_engine``, minstd_rand0) reduces its seed mod
+    2³¹ − 1 and takes 0 as 1, so the scenario's seeds 0 and 1 would fly the same air, and small
+    neighbouring seeds start with nearly proportional states (first uniforms 16807 s / m). The
+    scenario seed goes through the same ``SeedSequence`` hash as the native plants' stream
+    (purpose 1, turbulence) into the engine's nonzero states instead.
+    """
+    word = int(np.random.SeedSequence([int(seed), 1]).generate_state(1, np.uint64)[0])
+    return 1 + word % (_MINSTD_MODULUS - 1)
 
 
 def _length(g: GustSpec) -> float:

@@ -19,6 +19,7 @@ from ftcsim.harness.atmosphere import (
     dryden_parameters,
     gust_input_matrix,
     gust_profile,
+    jsbsim_turbulence_seed,
     ned_to_body,
     turbulence_sigma_fps,
 )
@@ -131,9 +132,54 @@ def test_jsbsim_turbulence_same_seed_same_bits_other_seed_differs():
         p.close()
         return out
 
-    a, b, c = run(5), run(5), run(6)
+    # 0 and 1: JSBSim's engine (minstd_rand0) takes a raw seed 0 as 1; mapped, they differ
+    a, b, c = run(0), run(0), run(1)
     assert a.tobytes() == b.tobytes()
     assert np.max(np.abs(a[:8] - c[:8])) > 1e-3
+
+
+def test_jsbsim_turbulence_seed_is_a_nonzero_engine_state():
+    seeds = [0, 1, 2, 3, 2**31 - 2, 2**31 - 1]
+    mapped = [jsbsim_turbulence_seed(s) for s in seeds]
+    assert all(1 <= m <= 2**31 - 2 for m in mapped)  # minstd_rand0's nonzero states
+    assert len(set(mapped)) == len(seeds)
+    assert mapped == [jsbsim_turbulence_seed(s) for s in seeds]  # a pure function of the seed
+
+
+def _wind_history(air: AtmosphereSpec, steps: int = 60) -> tuple[np.ndarray, JSBSimPlant]:
+    """Total wind minus the steady wind (NED, ft/s) over ``steps`` frozen steps."""
+    p = _frozen_jsbsim(air)
+    names = ("north", "east", "down")
+    y = []
+    for _ in range(steps):
+        p.fdm.run()
+        y.append([p.fdm[f"atmosphere/total-wind-{a}-fps"] for a in names])
+    return np.array(y) - np.array(air.wind_ned_fps), p
+
+
+def test_jsbsim_still_air_turbulence_is_not_turned_by_the_trim_residue():
+    # run_ic leaves FGWinds a roundoff wind (a few ulps of Vt) whose sign used to set ψ_w, the
+    # azimuth u_g and v_g are turned by: in still air ψ_w follows the rule (0 without a north
+    # component), the same air as in a wind barely blowing north (ψ_w = 0), the mirror image
+    # of that in a wind barely blowing south (ψ_w = π), from the first step on
+    turb = TurbulenceSpec("moderate")
+    still, p = _wind_history(AtmosphereSpec(turbulence=turb, seed=4))
+    residue = (p.fdm["ic/vw-north-fps"], p.fdm["ic/vw-east-fps"])
+    assert residue != (0.0, 0.0) and max(map(abs, residue)) < 1e-9  # what is overridden
+    assert p.fdm["atmosphere/psiw-rad"] == 0.0
+    assert p.fdm["atmosphere/wind-north-fps"] == 0.0  # the scenario's wind, exactly
+    with pytest.raises(RuntimeError, match="starts once"):  # JSBSim keeps the filter state
+        p.initialize(p.x_trim, p.trim_u_rad, ACTS)
+    p.close()
+    tiny = 1e-6
+    north, p = _wind_history(AtmosphereSpec(WindSpec(north_fps=tiny), turbulence=turb, seed=4))
+    p.close()
+    south, p = _wind_history(AtmosphereSpec(WindSpec(north_fps=-tiny), turbulence=turb, seed=4))
+    p.close()
+    assert np.max(np.abs(still)) > 0.1
+    np.testing.assert_allclose(still, north, rtol=0.0, atol=1e-5)
+    np.testing.assert_allclose(still[:, :2], -south[:, :2], rtol=0.0, atol=1e-5)
+    np.testing.assert_allclose(still[:, 2], south[:, 2], rtol=0.0, atol=1e-5)
 
 
 def _native(ac, air: AtmosphereSpec | None, kind: str = "nonlinear") -> NativePlant:

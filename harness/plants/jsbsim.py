@@ -45,8 +45,10 @@ from ftcsim.harness.atmosphere import (
     ATMOSPHERE_COLUMNS,
     AtmosphereSpec,
     GustSpec,
+    jsbsim_turbulence_seed,
     ned_to_body,
     turbulence_sigma_fps,
+    wind_azimuth_rad,
 )
 from ftcsim.harness.plants.base import Plant, PlantError
 from ftcsim.harness.specs import SURFACES, ActuatorSpec, EngineFaultSpec, FaultSpec
@@ -104,6 +106,8 @@ _GROUND_PROPS = ("velocities/u-fps", "velocities/v-fps", "velocities/w-fps")
 _ATMOSPHERE_PROPS = (
     "atmosphere/wind-north-fps",
     "atmosphere/wind-east-fps",
+    "atmosphere/wind-down-fps",
+    "atmosphere/psiw-rad",
     "atmosphere/randomseed",
     "atmosphere/turb-type",
     "atmosphere/turbulence/milspec/severity",
@@ -532,6 +536,12 @@ class JSBSimPlant(Plant):
         """
         if len(actuators) != 3:
             raise ValueError("need three actuator specs (elevator, aileron, rudder)")
+        air = self.atmosphere
+        if self._initialized and air is not None and air.turbulence is not None:
+            # JSBSim's run_ic re-seeds the generator but keeps the forming filters' state
+            # (FGWinds::InitModel runs only at load and reset): a second start would not
+            # repeat the first
+            raise RuntimeError("a JSBSim plant in turbulence starts once: build a new plant")
         x0 = np.asarray(x0, dtype=float)
         if x0.shape != (8,) or not np.all(np.isfinite(x0)):
             raise ValueError(f"x0 must be 8 finite numbers, got {x0!r}")
@@ -549,7 +559,6 @@ class JSBSimPlant(Plant):
         # or an angle is set, so the result depends on what was there before. Zero the velocity,
         # then set attitude, then velocity, then rates: the same x0 then gives the same bits.
         xb = stability_to_body(x0, self._alpha0)  # air-relative velocities
-        air = self.atmosphere
         if air is not None:  # JSBSim's IC velocities are ground-relative: add the steady wind
             wind_b = ned_to_body(float(xb[6]), float(xb[7]), 0.0) @ np.array(air.wind_ned_fps)
             xb[:3] += wind_b
@@ -564,6 +573,8 @@ class JSBSimPlant(Plant):
         self._gusts = sorted(air.gusts, key=lambda g: g.time_s) if air is not None else []
         if not fdm.run_ic():
             raise JSBSimError(f"JSBSim rejected the initial state {x0}: {self._log.tail()}")
+        if air is not None:
+            self._settle_wind(air)
         for s, spec in zip(SURFACES, actuators, strict=True):
             pre = f"fcs/{s}/"
             gain = 1.0 - math.exp(-self.dt_s / spec.lag_s) if spec.lag_s > 0.0 else 1.0
@@ -587,10 +598,33 @@ class JSBSimPlant(Plant):
         if air.turbulence is None:
             fdm["atmosphere/turbulence/milspec/severity"] = 0.0
             return
-        # a fresh generator from this seed each initialize: re-inits repeat bit for bit
-        fdm["atmosphere/randomseed"] = float(air.seed)
+        # a fresh generator from this seed, before run_ic (whose two model passes draw from it)
+        fdm["atmosphere/randomseed"] = float(jsbsim_turbulence_seed(air.seed))
         fdm["atmosphere/turb-type"] = float(air.turbulence.jsbsim_turb_type)
         fdm["atmosphere/turbulence/milspec/severity"] = float(air.turbulence.index)
+
+    def _settle_wind(self, air: AtmosphereSpec) -> None:
+        """After run_ic: the scenario's steady wind exactly, and ψ_w by its rule.
+
+        run_ic hands FGWinds the IC's implicit wind, airspeed vector minus ground velocity, which
+        carries a roundoff residue (in still air ±2e-13 ft/s north, a few ulps of Vt). FGWinds
+        turns u_g and v_g by ψ_w = atan2(east, north) of that wind whenever its north component
+        is nonzero, so the residue's sign, i.e. the last bits of the trim, chose between two
+        mirror-image turbulence histories. The exact wind and the rule the native plants follow
+        (ψ_w from the north component, 0 without one:
+        :func:`~ftcsim.harness.atmosphere.wind_azimuth_rad`) leave ψ_w to the scenario alone.
+        """
+        wind = air.wind_ned_fps
+
+        def set_wind() -> None:
+            for axis, w in zip(("north", "east", "down"), wind, strict=True):
+                self.fdm[f"atmosphere/wind-{axis}-fps"] = w
+
+        set_wind()
+        # ψ_w now, not from the next run(): FGWinds turns the turbulence before it updates ψ_w.
+        # The setter re-projects the wind onto ψ_w (|w| cos ψ_w, |w| sin ψ_w, 0): set it again.
+        self.fdm["atmosphere/psiw-rad"] = wind_azimuth_rad(wind)
+        set_wind()
 
     def _start_gust(self, g: GustSpec) -> None:
         """Start JSBSim's cosine gust (its profile begins at the next run())."""
