@@ -95,11 +95,10 @@ class DerivativeChange(_Strict):
     scale: Annotated[float, Field(ge=-10.0, le=10.0)] = 1.0
     offset: Annotated[float, Field(ge=-100.0, le=100.0)] = 0.0  # per rad, like the data
 
-    @model_validator(mode="after")
-    def _changes_something(self) -> DerivativeChange:
-        if self.scale == 1.0 and self.offset == 0.0:
-            raise ValueError("scale 1 and offset 0 change nothing (give scale and/or offset)")
-        return self
+    @property
+    def is_identity(self) -> bool:
+        """Scale 1 and offset 0: legal (a campaign grid through nominal), and no change."""
+        return self.scale == 1.0 and self.offset == 0.0
 
 
 def _near(name: str) -> str:
@@ -193,7 +192,7 @@ class Mismatch(_Strict):
     def changes_aircraft(self) -> bool:
         """True if the plant's aircraft (derivatives, mass, condition, air) is not the data's."""
         return (
-            bool(self.derivatives)
+            any(not ch.is_identity for ch in self.derivatives.values())
             or self.mass != MassMismatch()
             or self.flight_condition != FlightConditionMismatch()
             or self.atmosphere != AtmosphereMismatch()

@@ -166,9 +166,27 @@ def test_no_mismatch_leaves_the_native_plants_nominal():
         assert plant.x_trim is None and not np.any(plant.trim_u_rad)
 
 
+def test_identity_derivative_change_is_legal_and_flies_the_nominal_run():
+    # a campaign grid through nominal: scale 1 (and offset 0) is the data itself, bit for bit
+    from ftcsim.harness.runner import run_scenario
+
+    noop = {"derivatives": {"Cn_beta": {"scale": 1.0}, "Cl_p": {"offset": 0.0}}}
+    assert not Mismatch(**noop).changes_aircraft
+    assert Mismatch(derivatives={"Cn_beta": {"scale": 0.999}}).changes_aircraft
+    truth = plant_truth(AC.data, Mismatch(**noop), AC.U0_fps)
+    assert truth.nominal and dict(truth.data.coefficients) == dict(AC.data.coefficients)
+    raw = {**copy.deepcopy(BASE), "duration_s": 2.0, "output": {"steady_window_s": 1.0}}
+    raw["initial"] = {"P_radps": 0.02}
+    cols = [
+        run_scenario(parse_scenario({**raw, "mismatch": mm}), progress=False).recorder.columns()
+        for mm in ({}, noop)
+    ]
+    for name in cols[0]:
+        assert cols[0][name].tobytes() == cols[1][name].tobytes(), name
+
+
 BAD = [
     ({"derivatives": {"Cn_bta": {"scale": 0.7}}}, "mismatch.derivatives", "Cn_beta"),
-    ({"derivatives": {"Cn_beta": {}}}, "mismatch.derivatives.Cn_beta", "change nothing"),
     ({"derivatives": {"Cn_beta": {"scale": 20.0}}}, "mismatch.derivatives.Cn_beta.scale", "20"),
     ({"derivatives": {"Cn_beta": {"offset": "x"}}}, "mismatch.derivatives.Cn_beta.offset", "x"),
     ({"derivatives": {"Cn_beta": {"factor": 0.7}}}, "mismatch.derivatives.Cn_beta.factor", "0.7"),
