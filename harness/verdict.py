@@ -58,7 +58,7 @@ from typing import Annotated
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
-from ftcsim.controllers.schedule import nearest_step
+from ftcsim.controllers.schedule import nearest_step, step_index, whole_steps
 from ftcsim.harness.specs import SURFACES
 
 __all__ = [
@@ -204,9 +204,20 @@ def altitude_history_ft(cols: Mapping[str, np.ndarray]) -> tuple[np.ndarray, str
     return h, "integrated from the state (no altitude state)"
 
 
-def recovery_time(t: np.ndarray, in_band: np.ndarray, from_s: float) -> float | None:
-    """First time ≥ ``from_s`` after which every sample is in band (None if the last is not)."""
-    after = t >= from_s - 1e-9
+def sample_steps(t: np.ndarray, period_s: float) -> np.ndarray:
+    """The control step of each sample (the samples lie on the control grid, t = k·period)."""
+    return np.rint(np.asarray(t, dtype=float) / period_s).astype(np.int64)
+
+
+def recovery_time(
+    t: np.ndarray, in_band: np.ndarray, from_s: float, period_s: float
+) -> float | None:
+    """First sample time from ``from_s`` on after which every sample is in band.
+
+    ``from_s`` is met at its step (:func:`~ftcsim.controllers.schedule.step_index`), as the
+    runner meets a fault time. None if the last sample is not in band.
+    """
+    after = sample_steps(t, period_s) >= step_index(from_s, period_s)
     ok = np.asarray(in_band, dtype=bool) | ~after  # before from_s nothing is judged
     if len(ok) == 0 or not ok[-1]:
         return None
@@ -310,10 +321,11 @@ def evaluate(
         return _result(reasons or [("status", "nothing recorded")], criteria, handling)
 
     # surfaces on their limits
+    steps = sample_steps(t, period_s)
     surf = {}
     for i, (name, col) in enumerate(zip(SURFACES, ("de_rad", "da_rad", "dr_rad"), strict=True)):
         lost = lost_after_s[i]
-        judged = np.ones(len(t), dtype=bool) if lost is None else t < lost - 1e-9
+        judged = np.ones(len(t), dtype=bool) if lost is None else steps < step_index(lost, period_s)
         surf[name] = surface_limit_times(
             np.asarray(cols[col]) + surface_trim_rad[i],
             position_limits_rad[i],
@@ -382,7 +394,8 @@ def evaluate(
     if c.surface_limit_max_s is not None:
         for name, m in surf.items():
             longest = m["position_limit_longest_judged_s"]
-            if longest > c.surface_limit_max_s + 1e-9:
+            allowed = whole_steps(c.surface_limit_max_s, period_s)
+            if nearest_step(longest, period_s) > allowed:
                 reasons.append(
                     (
                         "surface_limit_max_s",
@@ -397,7 +410,9 @@ def evaluate(
             reasons.append(
                 ("recovery", f"not recovered into the band by the end of the run ({rec['why']})")
             )
-        elif rec["time_to_recover_s"] > c.recovery.within_s + 1e-9:
+        elif nearest_step(rec["t_recover_s"], period_s) > whole_steps(
+            from_s + c.recovery.within_s, period_s
+        ):
             reasons.append(
                 (
                     "recovery",
@@ -432,7 +447,7 @@ def _recovery(
     inside = {y: errs[y] <= limits[y] for y in limits}
     in_band = np.logical_and.reduce(list(inside.values()))
     ended_early = t[-1] < duration_s - 0.5 * period_s
-    t_rec = None if ended_early else recovery_time(t, in_band, from_s)
+    t_rec = None if ended_early else recovery_time(t, in_band, from_s, period_s)
     why = ""
     if ended_early:
         why = f"the run ended at t = {t[-1]:.2f} s"

@@ -251,9 +251,16 @@ def test_windowed_recovery_passes_gusty_motion_and_still_catches_an_oscillation(
 
 def test_recovery_time_edges():
     t = np.arange(6.0)
-    assert recovery_time(t, np.array([0, 0, 1, 0, 1, 1], bool), 0.0) == 4.0
-    assert recovery_time(t, np.array([0, 0, 1, 1, 1, 1], bool), 3.0) == 3.0  # judged from 3
-    assert recovery_time(t, np.array([1, 1, 1, 1, 1, 0], bool), 0.0) is None
+    assert recovery_time(t, np.array([0, 0, 1, 0, 1, 1], bool), 0.0, 1.0) == 4.0
+    assert recovery_time(t, np.array([0, 0, 1, 1, 1, 1], bool), 3.0, 1.0) == 3.0  # from 3
+    assert recovery_time(t, np.array([1, 1, 1, 1, 1, 0], bool), 0.0, 1.0) is None
+    # on the runner's grid a decimal time is met at its own step (222/60 = 3.6999999999999997),
+    # a time a thousandth of a step later at the next one
+    t = np.arange(300) * (1.0 / 60.0)
+    ok = np.ones(300, bool)
+    ok[221] = False
+    assert recovery_time(t, ok, 3.7, 1.0 / 60.0) == t[222]
+    assert recovery_time(t, ok, 3.7 + 0.001 / 60.0, 1.0 / 60.0) == t[223]
 
 
 @pytest.mark.parametrize(
