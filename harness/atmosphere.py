@@ -196,8 +196,8 @@ class AtmosphereSpec:
     gusts : tuple of GustSpec
     turbulence : TurbulenceSpec or None
     seed : int
-        Seeds the turbulence (numpy stream for the native plants, ``atmosphere/randomseed`` for
-        JSBSim).
+        Seeds the turbulence (numpy stream for the native plants, ``atmosphere/randomseed`` =
+        :func:`jsbsim_turbulence_seed` of it for JSBSim).
     """
 
     wind: WindSpec | None = None
