@@ -18,6 +18,7 @@ half-way (swapping an output set in).
 from __future__ import annotations
 
 import signal
+import sys
 import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -93,11 +94,23 @@ def raising_interrupts() -> Iterator[None]:
         _received.append(signum)
         raise Interrupted(signum)
 
+    previous_hook = sys.unraisablehook
+
+    def unraisable(info) -> None:
+        # raised where Python cannot propagate it (a __del__, a callback inside numba's first
+        # compile): printed as "Exception ignored" it would break the one-line report, and
+        # check() raises it again at the next step anyway
+        if isinstance(info.exc_value, Interrupted):
+            return
+        previous_hook(info)
+
     for s in SIGNALS:
         signal.signal(s, handler)
+    sys.unraisablehook = unraisable
     try:
         yield
     finally:
+        sys.unraisablehook = previous_hook
         for s, h in previous.items():
             signal.signal(s, h)
         _received.clear()

@@ -327,3 +327,26 @@ def test_campaign_sigterm_to_the_parent_stores_what_finished_and_says_how_to_res
     assert "interrupted:" in err and "--resume" in err and "Traceback" not in err, err
     _wait_for(lambda: not _group_members(proc.pid), timeout_s=3.0, what="the workers to exit")
     assert not any(Path(f"/proc/{w}").exists() for w in workers)
+
+
+def test_an_interrupt_raised_where_python_cannot_propagate_it_is_not_printed(monkeypatch):
+    # a signal that lands in a __del__ (or a callback inside numba's first compile) is an
+    # "unraisable" exception: printed, it would break the one-line report; check() raises it
+    from ftcsim.harness import interrupts
+
+    reported: list[BaseException] = []
+    monkeypatch.setattr(sys, "unraisablehook", lambda info: reported.append(info.exc_value))
+
+    class RaisesInDel:
+        def __init__(self, exc: BaseException) -> None:
+            self.exc = exc
+
+        def __del__(self) -> None:
+            raise self.exc
+
+    with interrupts.raising_interrupts():
+        RaisesInDel(interrupts.Interrupted(signal.SIGINT))  # dropped at once: __del__ runs
+        RaisesInDel(ValueError("a real bug"))  # anything else is still reported
+    assert [type(e) for e in reported] == [ValueError]
+    RaisesInDel(interrupts.Interrupted(signal.SIGINT))  # outside a command: reported as ever
+    assert [type(e) for e in reported] == [ValueError, interrupts.Interrupted]
