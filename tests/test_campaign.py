@@ -87,6 +87,13 @@ def reference(tmp_path_factory) -> Path:
         ({"report": {"metric": "post_fault.cost_K"}}, "report.metric: 'post_fault.cost_K' is not"),
         ({"search": {"metric": "abs(post_fault.peaks)"}}, "search.metric: 'abs(post_fault.peaks)'"),
         ({"vary": [{"path": "seed", "dist": "uniform", "low": 0.0, "high": 0.1}]}, "seed"),
+        ({"set": {"criteria.recovery.window_s": -5.0}}, "set: criteria.recovery.window_s"),
+        ({"set": {"faults[3].eta": 0.5}}, "set.faults[3].eta: 'faults[3].eta': the base scenario"),
+        ({"set": {"plant.type": "sdc"}}, "set.plant.type: 'plant.type' is set by the campaign"),
+        (
+            {"set": {"faults[0].eta": 0.5}},
+            "vary[0].path: 'faults[0].eta' is also fixed by set:",
+        ),
     ],
 )
 def test_bad_campaign_file_is_one_line_exit_2_nothing_written(tmp_path, capsys, change, expected):
@@ -116,6 +123,16 @@ def test_dotted_paths():
         "faults": [{"eta": 0.5}],
         "mismatch": {"derivatives": {"Cn_beta": {"scale": 0.7}}},
     }
+
+
+def test_set_fixes_a_path_of_the_base_for_every_run(tmp_path):
+    path = write_campaign(tmp_path, set={"criteria.recovery.window_s": 5.0, "duration_s": 12.0})
+    lc = load_campaign(path)
+    assert lc.base.criteria.recovery.window_s == 5.0 and lc.base.duration_s == 12.0
+    assert lc.base_raw["criteria"] == {"recovery": {"window_s": 5.0}}
+    # the records depend on it: another value is another campaign
+    other = load_campaign(write_campaign(tmp_path / "b", set={"duration_s": 12.0}))
+    assert other.digest != lc.digest
 
 
 def test_a_section_of_the_schema_is_variable_generically(tmp_path):

@@ -334,6 +334,10 @@ class Campaign(_Strict):
     plants: Annotated[list[Literal["sdc", "nonlinear", "jsbsim"]], Field(max_length=3)] = []
     compare: Annotated[list[Literal["none", "direct", "npa", "ideal"]], Field(max_length=4)] = []
     sampling: Sampling = Sampling()
+    # fixed changes to the base scenario for every run: {dotted path: value}
+    set: Annotated[
+        dict[Annotated[str, Field(min_length=1, max_length=200)], Any], Field(max_length=64)
+    ] = {}
     vary: Annotated[list[Variable], Field(max_length=64)] = []
     report: ReportSection = ReportSection()
     search: SearchSection | None = None
@@ -571,17 +575,26 @@ def _absolute_paths(base_raw: dict, base_dir: Path) -> dict:
     return raw
 
 
+def _check_own_path(where: str, path: str) -> None:
+    """A path the campaign may write: well formed, and not one the campaign sets itself."""
+    try:
+        parts = parse_path(path)
+    except ValueError as exc:
+        raise InputError(f"{where}: {exc}") from None
+    if parts[0] in ("name", "plant") and parts[-1] in ("name", "type"):
+        raise InputError(f"{where}: {path!r} is set by the campaign (use plants:)")
+    if path == "accommodation.strategy":
+        raise InputError(f"{where}: {path!r} is set by the campaign (use compare:)")
+
+
 def _check_variables(campaign: Campaign) -> None:
+    for path in campaign.set:
+        _check_own_path(f"set.{path}", path)
     seen: dict[str, int] = {}
     for i, v in enumerate(campaign.vary):
-        try:
-            parts = parse_path(v.path)
-        except ValueError as exc:
-            raise InputError(f"vary[{i}].path: {exc}") from None
-        if parts[0] in ("name", "plant") and parts[-1] in ("name", "type"):
-            raise InputError(f"vary[{i}].path: {v.path!r} is set by the campaign (use plants:)")
-        if v.path == "accommodation.strategy":
-            raise InputError(f"vary[{i}].path: {v.path!r} is set by the campaign (use compare:)")
+        _check_own_path(f"vary[{i}].path", v.path)
+        if v.path in campaign.set:
+            raise InputError(f"vary[{i}].path: {v.path!r} is also fixed by set:")
         if v.path in seen:
             raise InputError(f"vary[{i}].path: {v.path!r} is varied twice (vary[{seen[v.path]}])")
         seen[v.path] = i
@@ -599,6 +612,17 @@ def _check_variables(campaign: Campaign) -> None:
                 raise InputError(f"report.maps[{i}][{j}]: {name!r} is not a varied path or label")
         if pair[0] == pair[1]:
             raise InputError(f"report.maps[{i}]: {pair!r} names one parameter twice")
+
+
+def _with_fixed(base_raw: dict, fixed: dict[str, Any]) -> dict:
+    """The base scenario's mapping with the campaign's ``set:`` values written in."""
+    raw = copy.deepcopy(base_raw)
+    for path, value in fixed.items():
+        try:
+            set_path(raw, path, copy.deepcopy(value))
+        except ValueError as exc:
+            raise InputError(f"set.{path}: {exc}") from None
+    return raw
 
 
 def _check_runs(campaign: Campaign, base_raw: dict, base_dir: Path, runs: list[RunSpec]) -> None:
@@ -702,9 +726,14 @@ def _load(raw: Any, folder: Path) -> LoadedCampaign:
     except YamlFileError as exc:
         raise InputError(f"scenario: {campaign.scenario!r}: {exc}") from None
     try:
-        base = parse_scenario(base_file_raw, base_dir=scenario_path.parent)
+        parse_scenario(base_file_raw, base_dir=scenario_path.parent)
     except InputError as exc:
         raise InputError(f"scenario: {campaign.scenario!r}: {exc}") from None
+    base_file_raw = _with_fixed(base_file_raw, campaign.set)
+    try:
+        base = parse_scenario(base_file_raw, base_dir=scenario_path.parent)
+    except InputError as exc:
+        raise InputError(f"set: {exc}") from None
     base_raw = _absolute_paths(base_file_raw, scenario_path.parent)
     samples = draw_samples(campaign)
     runs = run_specs(campaign, base, samples)

@@ -1,6 +1,9 @@
 name: diagnosis-delay-turbulence-small
 description: The nightly version of diagnosis-delay-turbulence.yaml (2 × 2 cells, 2 seeds each).
 scenario: base/rudder-loss.yaml
+set:
+  # in turbulence judge the recovery band on each signal's 5 s RMS (docs/mismatch.md)
+  criteria.recovery.window_s: 5.0
 compare: [none, npa]
 sampling: {method: mc, n: 2, seed: 8}
 vary:

@@ -5,6 +5,9 @@ description: >-
   Dryden model on the native plant), each cell flown with 4 turbulence seeds, by NPA and by the
   nominal law kept (none). The seeds are drawn from the campaign seed, the same at every cell.
 scenario: base/rudder-loss.yaml
+set:
+  # in turbulence judge the recovery band on each signal's 5 s RMS (docs/mismatch.md)
+  criteria.recovery.window_s: 5.0
 compare: [none, npa]
 sampling: {method: mc, n: 4, seed: 8}
 vary:
