@@ -2,18 +2,27 @@
 
 One call of :func:`fpre_step` does what :class:`~ftcsim.controllers.fpre.FPRELaw` with a
 :class:`~ftcsim.controllers.riccati.NewtonCARE` backend does per control period, with the same
-mathematics and the same proofs:
+mathematics and proofs of its answer:
 
 1. A(x) from the model's monomial table (:mod:`ftcsim.controllers.polynomial`), in place;
 2. the start T₀: the quadratic extrapolation 3 T₋₁ − 3 T₋₂ + T₋₃ of the last accepted solutions
-   (linear with two, T₋₁ with one), replaced by T₋₁ if its closed loop is not Hurwitz;
-3. Newton (Kleinman) steps T ← Lyap(A − E T, V + T E T) (eq (6) in the E form of the CARE), each
-   by Bartels–Stewart: the real Schur form of the closed loop (``dgees``, whose eigenvalues are the
-   start's Hurwitz check) and ``dtrsyl`` on it;
-4. the acceptance checks of every returned T: A − E T Hurwitz (a second ``dgees``, no vectors)
-   and relative residual ≤ tol (1e-10), the same formula as
-   :func:`~ftcsim.controllers.riccati.relative_residual`; while a step is left, a T above
-   ``goal`` (1e-12) is polished by one more step and the better acceptable T kept;
+   (linear with two, T₋₁ with one), replaced by T₋₁ if its closed loop is not Hurwitz; the real
+   Schur form of that closed loop (``dgees``, whose eigenvalues are the start's Hurwitz check);
+3. a Kleinman step T ← Lyap(A − E T₀, V + T₀ E T₀) (eq (6) in the E form of the CARE) by
+   Bartels–Stewart (``dtrsyl`` on the Schur form), then, while the relative residual is above
+   ``goal`` (1e-12) and falls, refinement steps T ← T + D, (A − E T₀)ᵀ D + D (A − E T₀) = −R(T),
+   on the same Schur form (one ``dtrsyl`` each, no ``dgees``: a chord step, linearly convergent
+   at the rate of the Kleinman step's own contraction). Only if that stalls above ``goal`` does
+   the best T's closed loop get a Schur form of its own (a further Newton step). Why: the
+   acceptance residual tol (1e-10) alone left T up to 4e-9 (relative) and u up to 1.2e-8 of
+   ‖G x‖ from the exact solution in moderate turbulence (measured against a CARE solution
+   refined with a 40-digit residual; scipy's T was within 2e-15 there); a further Newton step
+   to polish it cost a ``dgees`` pair, a chord step costs a fifth of that;
+4. the acceptance checks of the returned T: relative residual ≤ tol (1e-10), the formula of
+   :func:`~ftcsim.controllers.riccati.relative_residual`, and A − E T Hurwitz, proved by a
+   Lyapunov certificate (Y from the Schur form at hand, Y > 0 and −(Kᵀ Y + Y K) > 0 verified by
+   Cholesky factorizations with rounding-error margins, K the exact A − E T) or, where that
+   certificate does not reach, by the eigenvalues of a second ``dgees``;
 5. the gain G = R⁻¹ Bᵀ T (eq (19)) and the feed-forward g = (T E − Aᵀ)⁻¹ (W z − T f) (eq (23), one
    ``dgesv``), u = R⁻¹ Bᵀ g − G x (eq (18)), scattered to the full input vector.
 
@@ -82,13 +91,27 @@ STATUS: dict[int, str] = {
     6: "T E - A^T singular (feed-forward)",
 }
 
-# ipar layout (int64): header of sizes and flags, then offsets into fpar and work
-_I_N, _I_MA, _I_M, _I_L, _I_K, _I_DEG, _I_STEPS, _I_EXTRAP, _I_HIST = range(9)
-_I_ACTIVE = 9  # m entries: the active index of each input, −1 for a failed one
-# fpar layout: A_const, E, RinvBt, V, W, f, center, inv_scale, coef, tol, |V|_F
-# work layout: see StepPlan; integers for LAPACK live in iwork (int32)
+#: How an accepted call proved its closed loop Hurwitz (``StepPlan.outputs[3]``).
+PROOF: dict[int, str] = {
+    1: "Lyapunov certificate from this call's Schur form",
+    2: "eigenvalues of the closed loop's real Schur form",
+}
+
+# ipar layout (int64): header of sizes and flags, then the active index of each input
+_I_N, _I_MA, _I_M, _I_L, _I_K, _I_DEG, _I_STEPS, _I_EXTRAP, _I_HIST, _I_REFINE = range(10)
+_I_ACTIVE = 10  # m entries: the active index of each input, −1 for a failed one
+# fpar layout: A_const, E, RinvBt, V, W, f, center, inv_scale, coef, tol, goal, |V|_F
+# work layout: _W_MATS n × n matrices (slots below), G, powers of ξ, wr, wi, LAPACK work, g, u,
+# outputs; integers for LAPACK live in iwork (int32)
+(_W_A, _W_TE, _W_ACL, _W_S, _W_Z, _W_M1, _W_RES, _W_X, _W_TA, _W_H0, _W_H1, _W_H2, _W_T, _W_TB,
+ _W_Y, _W_Q) = range(16)  # fmt: skip
+_W_MATS = 16
 _IW_LEN = 16
-_OUT_RES, _OUT_STEPS, _OUT_MAXRE, _OUT_STATUS = range(4)
+#: outputs: residual, Newton steps (fresh Schur forms), refinement steps, proof, status, scratch
+_OUT_RES, _OUT_STEPS, _OUT_REFINE, _OUT_PROOF, _OUT_STATUS, _OUT_SCALE = range(6)
+_N_OUT = 6
+# unit roundoff and γ_k = k u / (1 − k u) of the error bounds in the Hurwitz certificate
+_U = 2.0**-53
 
 
 @dataclass(frozen=True, eq=False)
@@ -127,6 +150,7 @@ class StepPlan:
         tol: float = 1e-10,
         goal: float = 1e-12,
         max_steps: int = 2,
+        max_refine: int = 3,
         extrapolate: bool = True,
     ) -> StepPlan:
         """Pack one law's constants (E, R⁻¹Bᵀ of its active inputs, V, W, f) and A(x) table."""
@@ -137,15 +161,8 @@ class StepPlan:
         K = poly.coef.size
         active_idx = np.full(m, -1, dtype=np.int64)
         active_idx[np.flatnonzero(active)] = np.arange(ma)
-        ipar = np.concatenate(
-            [
-                np.array(
-                    [n, ma, m, n_out, K, poly.degree, max_steps, int(extrapolate), 0],
-                    dtype=np.int64,
-                ),
-                active_idx,
-            ]
-        )
+        header = [n, ma, m, n_out, K, poly.degree, max_steps, int(extrapolate), 0, max_refine]
+        ipar = np.concatenate([np.array(header, dtype=np.int64), active_idx])
         fpar = np.concatenate(
             [
                 poly.A_const.ravel(),
@@ -160,10 +177,7 @@ class StepPlan:
                 [tol, goal, math.sqrt(float(np.sum(V * V)))],
             ]
         ).astype(float)
-        nn = n * n
-        # A, TE, Acl, S, Z, M1, N, X, TA, H0..H2, T, T_best, G (ma n), pw (n (deg+1)), wr, wi,
-        # lapack work (16 n), g (n), u (m), outputs (4)
-        size = 14 * nn + ma * n + n * (poly.degree + 1) + 2 * n + 16 * n + n + m + 4
+        size = _W_MATS * n * n + ma * n + n * (poly.degree + 1) + 2 * n + 16 * n + n + m + _N_OUT
         return cls(
             fpar=fpar,
             ipar=ipar,
@@ -184,29 +198,29 @@ class StepPlan:
     @property
     def A(self) -> np.ndarray:
         """A(x) of the last call (view)."""
-        return self._work_view(0)
+        return self._work_view(_W_A)
 
     @property
     def T(self) -> np.ndarray:
         """The last accepted T (view of the newest history slot)."""
-        return self._work_view(9)
+        return self._work_view(_W_H0)
 
     @property
     def G(self) -> np.ndarray:
         """The active-input gain of the last accepted call (view)."""
-        at = 14 * self.n * self.n
+        at = _W_MATS * self.n * self.n
         return self.work[at : at + self.ma * self.n].reshape(self.ma, self.n)
 
     @property
     def u(self) -> np.ndarray:
         """The full-size command of the last accepted call (view)."""
-        at = self.work.size - 4 - self.m
+        at = self.work.size - _N_OUT - self.m
         return self.work[at : at + self.m]
 
     @property
     def outputs(self) -> np.ndarray:
-        """[residual, Newton steps, max Re eig(A − E T), status] of the last call (view)."""
-        return self.work[-4:]
+        """[residual, Newton steps, refinement steps, proof (:data:`PROOF`), status] (view)."""
+        return self.work[self.work.size - _N_OUT : self.work.size - 1]
 
     @property
     def tol(self) -> float:
@@ -272,8 +286,8 @@ def _schur(buf, vs, wr, wi, work, iwork, vectors):  # pragma: no cover - compile
 
 
 @numba.njit(cache=True, nogil=True)
-def _closed_loop_T(A, E, T, TE, Acl, buf):  # pragma: no cover - compiled
-    """TE = T E; Acl = A − E T (= A − (T E)ᵀ); buf = Aclᵀ so that LAPACK sees Acl."""
+def _closed_loop(A, E, T, TE, Acl):  # pragma: no cover - compiled
+    """TE = T E; Acl = A − E T (= A − (T E)ᵀ, E and T symmetric)."""
     n = A.shape[0]
     for i in range(n):
         for j in range(n):
@@ -284,32 +298,26 @@ def _closed_loop_T(A, E, T, TE, Acl, buf):  # pragma: no cover - compiled
     for i in range(n):
         for j in range(n):
             Acl[i, j] = A[i, j] - TE[j, i]
-            buf[j, i] = Acl[i, j]
 
 
 @numba.njit(cache=True, nogil=True)
-def _lyapunov(S, Zc, N, M1, X, scale_out, iwork):  # pragma: no cover - compiled
-    """Solve Aclᵀ X + X Acl = −N on the Schur form LAPACK returned (S, Zc hold Sᵀ, Zᵀ).
+def _start_schur(A, E, T, TE, Acl, S, Zc, wr, wi, lwork, iwork):  # pragma: no cover - compiled
+    """Closed loop of T and its real Schur form Acl = Z S Zᵀ (S, Zc hold Sᵀ, Zᵀ); (info, max Re)."""
+    n = A.shape[0]
+    _closed_loop(A, E, T, TE, Acl)
+    for i in range(n):  # S = Aclᵀ, so that LAPACK sees Acl
+        for j in range(n):
+            S[j, i] = Acl[i, j]
+    return _schur(S, Zc, wr, wi, lwork, iwork, True)
 
-    With Acl = Z S Zᵀ and Y = Zᵀ X Z: Sᵀ Y + Y S = −Zᵀ N Z (dtrsyl 'T', 'N', isgn = +1).
+
+@numba.njit(cache=True, nogil=True)
+def _sylvester_schur(S, X, scale_out, iwork):  # pragma: no cover - compiled
+    """Solve Sᵀ Y + Y S = C in place (X holds C, then Yᵀ) by dtrsyl ('T', 'N', isgn = +1).
+
+    S is the buffer of the real Schur form dgees returned (LAPACK sees S); False on failure.
     """
     n = S.shape[0]
-    # M1 = Zc N; X (as the right-hand side C) = −M1 Zcᵀ = −Zᵀ N Z, symmetrized
-    for i in range(n):
-        for j in range(n):
-            s = 0.0
-            for k in range(n):
-                s += Zc[i, k] * N[k, j]
-            M1[i, j] = s
-    for i in range(n):
-        for j in range(i, n):
-            s = 0.0
-            for k in range(n):
-                s += M1[i, k] * Zc[j, k]
-            X[i, j] = -s
-    for i in range(n):
-        for j in range(i):
-            X[i, j] = X[j, i]
     iwork[0] = n
     iwork[1] = 1  # isgn
     iwork[4] = 0
@@ -330,9 +338,14 @@ def _lyapunov(S, Zc, N, M1, X, scale_out, iwork):  # pragma: no cover - compiled
         scale_out.ctypes,
         iwork[4:].ctypes,
     )
-    if iwork[4] != 0 or scale_out[0] != 1.0:
-        return False
-    # LAPACK's Y is Xᵀ in this buffer; X_true = Z Y Zᵀ = Zcᵀ Ycᵀ Zc: M1 = Ycᵀ Zc
+    return iwork[4] == 0 and scale_out[0] == 1.0
+
+
+@numba.njit(cache=True, nogil=True)
+def _from_schur(Zc, X, M1):  # pragma: no cover - compiled
+    """X ← Z Y Zᵀ (exactly symmetric) from LAPACK's solution Y, which X holds as Yᵀ."""
+    n = X.shape[0]
+    # X_true = Z Y Zᵀ = Zcᵀ Ycᵀ Zc: M1 = Ycᵀ Zc
     for i in range(n):
         for j in range(n):
             s = 0.0
@@ -348,34 +361,174 @@ def _lyapunov(S, Zc, N, M1, X, scale_out, iwork):  # pragma: no cover - compiled
     for i in range(n):
         for j in range(i):
             X[i, j] = X[j, i]
-    return True
 
 
 @numba.njit(cache=True, nogil=True)
-def _relative_residual(A, T, TE, V, TA, norm_V):  # pragma: no cover - compiled
-    """‖Aᵀ T + T A − T E T + V‖_F / (‖V‖_F + 2‖T A‖_F + ‖T E T‖_F), as in riccati."""
-    n = A.shape[0]
+def _lyapunov(S, Zc, N, M1, X, scale_out, iwork):  # pragma: no cover - compiled
+    """Solve Aclᵀ X + X Acl = −N on the Schur form LAPACK returned (S, Zc hold Sᵀ, Zᵀ).
+
+    With Acl = Z S Zᵀ and Y = Zᵀ X Z: Sᵀ Y + Y S = −Zᵀ N Z. X is returned exactly symmetric.
+    """
+    n = S.shape[0]
+    # M1 = Zc N; X (as the right-hand side C) = −M1 Zcᵀ = −Zᵀ N Z, symmetrized
     for i in range(n):
         for j in range(n):
             s = 0.0
             for k in range(n):
-                s += T[i, k] * A[k, j]
-            TA[i, j] = s
+                s += Zc[i, k] * N[k, j]
+            M1[i, j] = s
+    for i in range(n):
+        for j in range(i, n):
+            s = 0.0
+            for k in range(n):
+                s += M1[i, k] * Zc[j, k]
+            X[i, j] = -s
+    for i in range(n):
+        for j in range(i):
+            X[i, j] = X[j, i]
+    if not _sylvester_schur(S, X, scale_out, iwork):
+        return False
+    _from_schur(Zc, X, M1)
+    return True
+
+
+@numba.njit(cache=True, nogil=True)
+def _residual(A, E, T, V, TE, TA, Rm, norm_V):  # pragma: no cover - compiled
+    """Rm = Aᵀ T + T A − T E T + V (exactly symmetric) and TE = T E; returns the relative residual.
+
+    The relative residual is ‖Rm‖_F / (‖V‖_F + 2‖T A‖_F + ‖T E T‖_F), the formula of
+    :func:`~ftcsim.controllers.riccati.relative_residual` (T E T taken from its upper triangle).
+    """
+    n = A.shape[0]
+    for i in range(n):
+        for j in range(n):
+            s = 0.0
+            q = 0.0
+            for k in range(n):
+                s += T[i, k] * E[k, j]
+                q += T[i, k] * A[k, j]
+            TE[i, j] = s
+            TA[i, j] = q
     r2 = 0.0
     ta2 = 0.0
     tet2 = 0.0
     for i in range(n):
         for j in range(n):
+            ta2 += TA[i, j] * TA[i, j]
+        for j in range(i, n):
             tet = 0.0
             for k in range(n):
                 tet += TE[i, k] * T[k, j]
             r = TA[j, i] + TA[i, j] - tet + V[i, j]
-            r2 += r * r
-            ta2 += TA[i, j] * TA[i, j]
-            tet2 += tet * tet
+            Rm[i, j] = r
+            Rm[j, i] = r
+            w = 1.0 if i == j else 2.0
+            r2 += w * r * r
+            tet2 += w * tet * tet
     den = norm_V + 2.0 * math.sqrt(ta2) + math.sqrt(tet2)
     res = math.sqrt(r2)
     return res / den if den > 0.0 else res
+
+
+@numba.njit(cache=True, nogil=True)
+def _cholesky_pd(M, shift, L):  # pragma: no cover - compiled
+    """Whether the floating-point Cholesky factorization of M − shift·I runs to completion."""
+    n = M.shape[0]
+    for j in range(n):
+        s = M[j, j] - shift
+        for k in range(j):
+            s -= L[j, k] * L[j, k]
+        if not s > 0.0 or not math.isfinite(s):
+            return False
+        d = math.sqrt(s)
+        L[j, j] = d
+        for i in range(j + 1, n):
+            t = M[i, j]
+            for k in range(j):
+                t -= L[i, k] * L[j, k]
+            L[i, j] = t / d
+    return True
+
+
+@numba.njit(cache=True, nogil=True)
+def _verified_pd(M, L, extra):  # pragma: no cover - compiled
+    """Proof that M + Δ is positive definite for every symmetric ‖Δ‖₂ ≤ ``extra``.
+
+    M is positive definite if the floating-point Cholesky factorization of M − c I runs to
+    completion with c ≥ γ_{n+1}/(1 − γ_{n+1}) tr(M) (S. M. Rump, "Verification of positive
+    definiteness", BIT Numer. Math. 46 (2006) 433–452, Cor. 2.4; the underflow term is negligible
+    at these magnitudes and covered by the factor 2 below). Shifting by a further ``extra`` covers
+    an error ‖Δ‖₂ ≤ extra in M itself (Weyl).
+    """
+    n = M.shape[0]
+    tr = 0.0
+    for i in range(n):
+        if not M[i, i] > 0.0:
+            return False
+        tr += M[i, i]
+    g = (n + 1) * _U / (1.0 - (n + 1) * _U)
+    return _cholesky_pd(M, 2.0 * g / (1.0 - g) * tr + extra + 1e-300, L)
+
+
+@numba.njit(cache=True, nogil=True)
+def _fro(M):  # pragma: no cover - compiled
+    s = 0.0
+    for v in M.ravel():
+        s += v * v
+    return math.sqrt(s)
+
+
+@numba.njit(cache=True, nogil=True)
+def _certifies(Y, A, E, T, Acl, Q, L):  # pragma: no cover - compiled
+    """Whether Y (symmetric, verified positive definite) proves the exact A − E T Hurwitz.
+
+    Lyapunov: Y > 0 and Kᵀ Y + Y K < 0 imply K Hurwitz. ``Acl`` holds the floating-point
+    K̂ = fl(A − E T); with ‖K − K̂‖_F ≤ γ_{n+1} (‖A‖_F + ‖E‖_F ‖T‖_F) and the rounding of
+    Q̂ = −fl(Y K̂ + (Y K̂)ᵀ), ‖Q − Q̂‖₂ ≤ 2 γ_n ‖Y‖_F ‖K̂‖_F + 2u ‖Q̂‖_F + 2 ‖Y‖_F ‖K − K̂‖_F, and Q̂
+    must stay positive definite under that error (:func:`_verified_pd`).
+    """
+    n = Y.shape[0]
+    for i in range(n):  # Q = Y K̂ (the upper triangle is enough)
+        for j in range(i, n):
+            s = 0.0
+            t = 0.0
+            for k in range(n):
+                s += Y[i, k] * Acl[k, j]
+                t += Y[j, k] * Acl[k, i]
+            Q[i, j] = -(s + t)
+            Q[j, i] = Q[i, j]
+    gn = n * _U / (1.0 - n * _U)
+    gn1 = (n + 1) * _U / (1.0 - (n + 1) * _U)
+    nY = _fro(Y)
+    dK = gn1 * (_fro(A) + _fro(E) * _fro(T))
+    err = 2.0 * gn * nY * _fro(Acl) + 2.0 * _U * _fro(Q) + 2.0 * nY * dK
+    return _verified_pd(Q, L, err)
+
+
+@numba.njit(cache=True, nogil=True)
+def _prove_hurwitz(
+    A, E, T, TE, Acl, S, Zc, M1, Y, Q, X, wr, wi, lwork, iwork, scale
+):  # pragma: no cover - compiled
+    """Prove A − E T Hurwitz: a Lyapunov certificate, else eigenvalues; the :data:`PROOF` (0: not).
+
+    The certificate is Y = Z Ŷ Zᵀ with Sᵀ Ŷ + Ŷ S = −I on the Schur form at hand (S, Zc: of a
+    nearby closed loop, so Aclᵀ Y + Y Acl ≈ −I there); it must be verified positive definite and
+    then prove the accepted T's closed loop (:func:`_certifies`). Forms TE and Acl of T.
+    """
+    n = A.shape[0]
+    _closed_loop(A, E, T, TE, Acl)
+    for i in range(n):
+        for j in range(n):
+            Y[i, j] = -1.0 if i == j else 0.0
+    if _sylvester_schur(S, Y, scale, iwork):
+        _from_schur(Zc, Y, M1)
+        if _verified_pd(Y, X, 0.0) and _certifies(Y, A, E, T, Acl, Q, X):
+            return 1
+    for i in range(n):
+        for j in range(n):
+            S[j, i] = Acl[i, j]
+    info, mx = _schur(S, Zc, wr, wi, lwork, iwork, False)
+    return 2 if info == 0 and mx < 0.0 else 0
 
 
 @numba.njit(cache=True, nogil=True)
@@ -383,8 +536,8 @@ def fpre_step(x, z, fpar, ipar, work, iwork, powers, index):  # pragma: no cover
     """One FPRE control step (module docstring); returns the status (0: accepted).
 
     On status 0 the outputs in ``work`` hold u, G, the accepted T (newest history slot),
-    the residual, the Newton steps and max Re eig(A − E T). On any other status the history is
-    left as it was and the caller must solve by its reference path.
+    the residual, the Newton and refinement steps and the proof. On any other status the history
+    is left as it was and the caller must solve by its reference path.
     """
     n = ipar[_I_N]
     ma = ipar[_I_MA]
@@ -393,6 +546,7 @@ def fpre_step(x, z, fpar, ipar, work, iwork, powers, index):  # pragma: no cover
     K = ipar[_I_K]
     deg = ipar[_I_DEG]
     max_steps = ipar[_I_STEPS]
+    max_refine = ipar[_I_REFINE]
     nn = n * n
     # unpack fpar
     o = 0
@@ -418,21 +572,23 @@ def fpre_step(x, z, fpar, ipar, work, iwork, powers, index):  # pragma: no cover
     goal = fpar[o + 1]
     norm_V = fpar[o + 2]
     # unpack work
-    A = work[0:nn].reshape(n, n)
-    TE = work[nn : 2 * nn].reshape(n, n)
-    Acl = work[2 * nn : 3 * nn].reshape(n, n)
-    S = work[3 * nn : 4 * nn].reshape(n, n)
-    Zc = work[4 * nn : 5 * nn].reshape(n, n)
-    M1 = work[5 * nn : 6 * nn].reshape(n, n)
-    N = work[6 * nn : 7 * nn].reshape(n, n)
-    X = work[7 * nn : 8 * nn].reshape(n, n)
-    TA = work[8 * nn : 9 * nn].reshape(n, n)
-    H0 = work[9 * nn : 10 * nn].reshape(n, n)
-    H1 = work[10 * nn : 11 * nn].reshape(n, n)
-    H2 = work[11 * nn : 12 * nn].reshape(n, n)
-    T = work[12 * nn : 13 * nn].reshape(n, n)
-    Tb = work[13 * nn : 14 * nn].reshape(n, n)
-    o = 14 * nn
+    A = work[_W_A * nn : (_W_A + 1) * nn].reshape(n, n)
+    TE = work[_W_TE * nn : (_W_TE + 1) * nn].reshape(n, n)
+    Acl = work[_W_ACL * nn : (_W_ACL + 1) * nn].reshape(n, n)
+    S = work[_W_S * nn : (_W_S + 1) * nn].reshape(n, n)
+    Zc = work[_W_Z * nn : (_W_Z + 1) * nn].reshape(n, n)
+    M1 = work[_W_M1 * nn : (_W_M1 + 1) * nn].reshape(n, n)
+    Rm = work[_W_RES * nn : (_W_RES + 1) * nn].reshape(n, n)
+    X = work[_W_X * nn : (_W_X + 1) * nn].reshape(n, n)
+    TA = work[_W_TA * nn : (_W_TA + 1) * nn].reshape(n, n)
+    H0 = work[_W_H0 * nn : (_W_H0 + 1) * nn].reshape(n, n)
+    H1 = work[_W_H1 * nn : (_W_H1 + 1) * nn].reshape(n, n)
+    H2 = work[_W_H2 * nn : (_W_H2 + 1) * nn].reshape(n, n)
+    T = work[_W_T * nn : (_W_T + 1) * nn].reshape(n, n)
+    Tb = work[_W_TB * nn : (_W_TB + 1) * nn].reshape(n, n)
+    Y = work[_W_Y * nn : (_W_Y + 1) * nn].reshape(n, n)
+    Q = work[_W_Q * nn : (_W_Q + 1) * nn].reshape(n, n)
+    o = _W_MATS * nn
     G = work[o : o + ma * n].reshape(ma, n)
     o += ma * n
     pw = work[o : o + n * (deg + 1)].reshape(n, deg + 1)
@@ -445,9 +601,11 @@ def fpre_step(x, z, fpar, ipar, work, iwork, powers, index):  # pragma: no cover
     g = work[o : o + n]
     o += n
     u = work[o : o + m]
-    out = work[o + m : o + m + 4]
-    scale_out = out[_OUT_MAXRE : _OUT_MAXRE + 1]  # dtrsyl's scale, overwritten below
+    out = work[o + m : o + m + _N_OUT]
+    scale = out[_OUT_SCALE : _OUT_SCALE + 1]  # dtrsyl's scale
     out[_OUT_STEPS] = 0.0
+    out[_OUT_REFINE] = 0.0
+    out[_OUT_PROOF] = 0.0
     out[_OUT_RES] = np.nan
 
     # 1. A(x) in place from the monomial table
@@ -468,7 +626,7 @@ def fpre_step(x, z, fpar, ipar, work, iwork, powers, index):  # pragma: no cover
                 v *= pw[j, e]
         Af[index[k]] += v
 
-    # 2. the start: extrapolated, else the last accepted T
+    # 2. the start: extrapolated, else the last accepted T; its closed loop's Schur form
     h = ipar[_I_HIST]
     if h == 0:
         out[_OUT_STATUS] = 1.0
@@ -487,8 +645,7 @@ def fpre_step(x, z, fpar, ipar, work, iwork, powers, index):  # pragma: no cover
             for i in range(n):
                 for j in range(n):
                     T[i, j] = H0[i, j]
-        _closed_loop_T(A, E, T, TE, Acl, S)
-        info, mx = _schur(S, Zc, wr, wi, lwork, iwork, True)
+        info, mx = _start_schur(A, E, T, TE, Acl, S, Zc, wr, wi, lwork, iwork)
         if info != 0:
             out[_OUT_STATUS] = 3.0
             return 3
@@ -499,72 +656,80 @@ def fpre_step(x, z, fpar, ipar, work, iwork, powers, index):  # pragma: no cover
         out[_OUT_STATUS] = 2.0
         return 2
 
-    # 3.–4. Newton steps, each checked. A T with residual ≤ tol is acceptable; while a step is
-    # left and the residual is above ``goal`` the next step polishes it (quadratic convergence),
-    # and the better acceptable T is kept should the polish not help (the rounding floor).
+    # 3. Kleinman–Newton (eq (6)) with refinement. The first step is the Kleinman step
+    # T ← Lyap(A − E T₀, V + T₀ E T₀) on the start's Schur form (its right-hand side from the TE
+    # at hand). While T's residual is above ``goal`` and falls by half or more, a correction
+    # T ← T + D, Acl_sᵀ D + D Acl_s = −R(T), on the same Schur form refines it (a chord step: one
+    # dtrsyl, no dgees). When the refinement stalls above goal and a Newton step is left, the best
+    # T's closed loop gets its own Schur form and the corrections go on from it (the first is a
+    # Kleinman step in correction form). The T of least residual is kept.
+    for i in range(n):
+        for j in range(i, n):
+            s = V[i, j]
+            for k in range(n):
+                s += TE[i, k] * T[k, j]
+            Rm[i, j] = s
+            Rm[j, i] = s
+    for i in range(n):
+        for j in range(n):
+            T[i, j] = 0.0
+    res = np.inf
     best_res = np.inf
-    best_mx = np.nan
-    res = np.nan
-    mx = np.nan
-    for step in range(1, max_steps + 1):
-        # N = V + T E T
-        for i in range(n):
-            for j in range(n):
-                s = V[i, j]
-                for k in range(n):
-                    s += TE[i, k] * T[k, j]
-                N[i, j] = s
-        if not _lyapunov(S, Zc, N, M1, X, scale_out, iwork):
-            if best_res <= tol:
-                break
-            out[_OUT_STATUS] = 3.0
-            return 3
-        for i in range(n):
-            for j in range(n):
-                T[i, j] = X[i, j]
-        _closed_loop_T(A, E, T, TE, Acl, S)
-        for i in range(n):  # keep Acl's transpose for a further step's Schur form
-            for j in range(n):
-                M1[i, j] = S[i, j]
-        info, mx = _schur(S, Zc, wr, wi, lwork, iwork, False)
-        if info != 0 or not mx < 0.0:
-            if best_res <= tol:
-                break
-            status = 3 if info != 0 else 4
-            out[_OUT_STATUS] = status
-            return status
-        res = _relative_residual(A, T, TE, V, TA, norm_V)
-        out[_OUT_STEPS] = step
-        if res <= goal:
-            best_res = np.inf  # this T is the answer
+    steps = 1
+    chords = 0  # refinement steps on the present Schur form
+    refined = 0
+    fresh = True  # the Schur form belongs to the current T's closed loop
+    while True:
+        if not _lyapunov(S, Zc, Rm, M1, X, scale, iwork):
             break
-        if res <= tol and res < best_res:
+        for i in range(n):
+            for j in range(n):
+                T[i, j] += X[i, j]
+        prev = res
+        res = _residual(A, E, T, V, TE, TA, Rm, norm_V)
+        if not fresh:
+            chords += 1
+            refined += 1
+        fresh = False
+        if res < best_res:
             best_res = res
-            best_mx = mx
             for i in range(n):
                 for j in range(n):
                     Tb[i, j] = T[i, j]
-        if step < max_steps:  # the next step needs the Schur vectors of this closed loop
-            for i in range(n):
-                for j in range(n):
-                    S[i, j] = M1[i, j]
-            info, mx = _schur(S, Zc, wr, wi, lwork, iwork, True)
-            if info != 0:
-                if best_res <= tol:
-                    break
-                out[_OUT_STATUS] = 3.0
-                return 3
-    if best_res <= tol and not res <= goal:  # the best acceptable T, not the last one
+        if res <= goal:
+            break
+        if res <= 0.5 * prev and chords < max_refine:
+            continue
+        if steps >= max_steps:
+            break
+        # the refinement stalled above goal: a Newton step from the best T, on its own Schur form
         for i in range(n):
             for j in range(n):
                 T[i, j] = Tb[i, j]
-        _closed_loop_T(A, E, T, TE, Acl, S)
-        res = best_res
-        mx = best_mx
-    if not res <= tol:
+        info, mx = _start_schur(A, E, T, TE, Acl, S, Zc, wr, wi, lwork, iwork)
+        if info != 0 or not mx < 0.0:
+            break
+        res = _residual(A, E, T, V, TE, TA, Rm, norm_V)
+        steps += 1
+        chords = 0
+        fresh = True
+    out[_OUT_STEPS] = steps
+    out[_OUT_REFINE] = refined
+    if not best_res <= tol:
         out[_OUT_STATUS] = 5.0
-        out[_OUT_RES] = res
+        out[_OUT_RES] = best_res
         return 5
+    for i in range(n):
+        for j in range(n):
+            T[i, j] = Tb[i, j]
+    res = best_res
+
+    # 4. the proof: A − E T Hurwitz (also forms TE and Acl of the accepted T)
+    proof = _prove_hurwitz(A, E, T, TE, Acl, S, Zc, M1, Y, Q, X, wr, wi, lwork, iwork, scale)
+    if proof == 0:
+        out[_OUT_STATUS] = 4.0
+        return 4
+    out[_OUT_PROOF] = proof
 
     # 5. feed-forward: (T E − Aᵀ) g = W z − T f; LAPACK must see M, so the buffer holds Mᵀ
     for i in range(n):
@@ -616,7 +781,6 @@ def fpre_step(x, z, fpar, ipar, work, iwork, powers, index):  # pragma: no cover
                 s += RinvBt[a, k] * g[k] - G[a, k] * x[k]
             u[i] = s
     out[_OUT_RES] = res
-    out[_OUT_MAXRE] = mx
     out[_OUT_STATUS] = 0.0
     return 0
 
@@ -664,11 +828,14 @@ class CompiledFPRELaw(FPRELaw):
     tol : float
         Relative residual every accepted T must reach (1e-10, as the newton backend).
     goal : float
-        While a Newton step is left, a T above this residual is polished by one more step (the
-        better acceptable T is kept): T then agrees with a full solve to ≈ 1e-10 even where the
-        CARE is ill-conditioned (with tol alone, to a few 1e-9 on the shipped scenarios).
+        A T above this residual is refined by further corrections on the Schur form at hand
+        while its residual falls (at most ``max_refine``): the forward error of T is then its
+        rounding floor (≈ 1e-13 relative on the shipped scenarios) rather than up to
+        cond × tol (4e-9 measured in turbulence with tol alone).
     max_steps : int
-        Newton steps allowed per call.
+        Newton steps (fresh Schur forms) allowed per call.
+    max_refine : int
+        Refinement steps allowed per Schur form.
 
     Attributes
     ----------
@@ -689,6 +856,7 @@ class CompiledFPRELaw(FPRELaw):
         tol: float = 1e-10,
         goal: float = 1e-12,
         max_steps: int = 2,
+        max_refine: int = 3,
     ) -> None:
         super().__init__(model, Q_out, R, ScipyCARE(), effectiveness, f, x_probe)
         n = self.C.shape[1]
@@ -716,6 +884,7 @@ class CompiledFPRELaw(FPRELaw):
             tol=tol,
             goal=goal,
             max_steps=max_steps,
+            max_refine=max_refine,
         )
         p = self._plan
         self._args = (p.fpar, p.ipar, p.work, p.iwork, p.powers, p.index)
@@ -782,7 +951,7 @@ class CompiledFPRELaw(FPRELaw):
             return
         p = self._plan
         assert p is not None
-        res, steps, _, _ = p.outputs.tolist()
+        res, steps = p.outputs[:2].tolist()
         self._A = p.A.copy()
         self._G_active = p.G.copy()
         self._last_solution = CareSolution(p.T.copy(), res, "compiled", int(steps))
