@@ -473,8 +473,9 @@ def _verified_pd(M, L, extra):  # pragma: no cover - compiled
 @numba.njit(cache=True, nogil=True)
 def _fro(M):  # pragma: no cover - compiled
     s = 0.0
-    for v in M.ravel():
-        s += v * v
+    for i in range(M.shape[0]):
+        for j in range(M.shape[1]):
+            s += M[i, j] * M[i, j]
     return math.sqrt(s)
 
 
@@ -549,9 +550,7 @@ def fpre_step(x, z, fpar, ipar, work, iwork, powers, index):  # pragma: no cover
     max_refine = ipar[_I_REFINE]
     nn = n * n
     # unpack fpar
-    o = 0
-    A_const = fpar[o : o + nn].reshape(n, n)
-    o += nn
+    o = nn  # A_const, read flat below
     E = fpar[o : o + nn].reshape(n, n)
     o += nn
     RinvBt = fpar[o : o + ma * n].reshape(ma, n)
@@ -615,9 +614,9 @@ def fpre_step(x, z, fpar, ipar, work, iwork, powers, index):  # pragma: no cover
         for d in range(deg + 1):
             pw[j, d] = p
             p *= xi
+    Af = work[_W_A * nn : (_W_A + 1) * nn]  # flat views: ravel() would copy in numba
     for i in range(nn):
-        A.ravel()[i] = A_const.ravel()[i]
-    Af = A.ravel()
+        Af[i] = fpar[i]
     for k in range(K):
         v = coef[k]
         for j in range(n):

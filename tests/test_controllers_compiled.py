@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import scipy.linalg
 
 from ftcsim.aircraft import dc8
 from ftcsim.controllers.accommodation import Accommodation, AccommodationConfig, Diagnosis
@@ -230,7 +231,12 @@ def test_non_finite_state_takes_the_reference_path():
 
 # -- every shipped scenario ----------------------------------------------------------------------
 
-SCENARIOS = sorted(p for p in (ROOT / "scenarios").glob("*/*.yaml") if p.parent.name != "suites")
+# every scenario file we ship (suites and campaign files are not scenarios; a campaign's base is)
+SCENARIOS = sorted(
+    p
+    for p in (ROOT / "scenarios").glob("**/*.yaml")
+    if p.parent.name not in ("suites", "campaigns")
+)
 
 
 def _check_scenario(path: Path, duration_s: float, every: int, T_rtol: float = 1e-9) -> None:
@@ -295,10 +301,11 @@ def test_compiled_law_matches_scipy_through_a_fault(name):
 @pytest.mark.nightly
 @pytest.mark.parametrize("path", SCENARIOS, ids=lambda p: f"{p.parent.name}/{p.stem}")
 def test_compiled_law_matches_scipy_on_every_shipped_scenario_every_step(path):
-    # Every step of every run: the issue's 1e-9 on T holds but at a few states of the paper-weight
-    # runs, where a T accepted at residual ≈ 1e-11–1e-10 (the Newton step's rounding floor there)
-    # is 1.3e-9 from scipy's (measured on paper-npa); 2e-9 bounds those.
-    _check_scenario(path, duration_s=60.0, every=1, T_rtol=2e-9)
+    # Every step of every run, the issue's tolerances (T to 1e-9, u to 1e-9 of ‖G x‖). scipy's
+    # T is the reference because it is accurate to ~1e-15 here (checked against a CARE solution
+    # refined with a 40-digit residual); the kernel refines to its residual goal for that reason
+    # (with tol alone, T was up to 4e-9 and u up to 1.2e-8 of ‖G x‖ off in turbulence).
+    _check_scenario(path, duration_s=60.0, every=1)
 
 
 def test_diagnosis_switches_to_a_compiled_faulty_model_law():
@@ -317,3 +324,60 @@ def test_diagnosis_switches_to_a_compiled_faulty_model_law():
     assert u[2] == 0.0 and law.G.shape == (3, 8) and not law.G[2].any()
     ref = FPRELaw(model, Q_out, R, "scipy", law.effectiveness, law.f)
     assert_law_matches_reference(law, ref, x, z, u)
+
+
+# -- the Hurwitz proof ---------------------------------------------------------------------------
+
+
+def test_verified_positive_definiteness_refuses_what_rounding_cannot_separate_from_zero():
+    from ftcsim.controllers.compiled import _verified_pd
+
+    L = np.zeros((3, 3))
+    rng = np.random.default_rng(5)
+    Qm, _ = np.linalg.qr(rng.normal(size=(3, 3)))
+    for lam_min, expected in [(1e-3, True), (1e-12, True), (1e-17, False), (0.0, False)]:
+        M = Qm @ np.diag([1.0, 0.5, lam_min]) @ Qm.T
+        M = 0.5 * (M + M.T)
+        assert _verified_pd(M, L, 0.0) == expected, lam_min
+    M = Qm @ np.diag([1.0, 0.5, -1e-3]) @ Qm.T
+    assert not _verified_pd(0.5 * (M + M.T), L, 0.0)
+    # a margin for an error in M itself: λ_min 1e-3 survives 1e-4, not 1e-2
+    M = Qm @ np.diag([1.0, 0.5, 1e-3]) @ Qm.T
+    M = 0.5 * (M + M.T)
+    assert _verified_pd(M, L, 1e-4) and not _verified_pd(M, L, 1e-2)
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_lyapunov_certificate_proves_only_hurwitz_closed_loops(seed):
+    """Y > 0 from a nearby closed loop certifies K = A − E T only when K is Hurwitz (never wrongly)."""
+    from ftcsim.controllers.compiled import _certifies, _verified_pd
+
+    rng = np.random.default_rng(seed)
+    n = 8
+    scale = np.array([30.0, 3.0, 3.0, 0.1, 0.1, 0.1, 0.3, 0.3])  # ft/s … rad
+    D, Di = np.diag(scale), np.diag(1.0 / scale)
+    M = rng.normal(size=(n, n))
+    E, T, Q, L = (np.zeros((n, n)) for _ in range(4))
+
+    def lyap_certificate(K):
+        Y = scipy.linalg.solve_continuous_lyapunov(K.T, -np.eye(n))
+        return np.triu(Y) + np.triu(Y, 1).T  # exactly symmetric, as the kernel's
+
+    def proves(Y, K):
+        return _verified_pd(Y, L, 0.0) and _certifies(Y, K, E, T, np.ascontiguousarray(K), Q, L)
+
+    margin = 0.05  # the base's rightmost eigenvalue: −0.05
+    base = D @ (M - (np.linalg.eigvals(M).real.max() + margin) * np.eye(n)) @ Di
+    Y = lyap_certificate(base)
+    assert proves(Y, base)
+    proved = 0
+    for shift in [0.0, 1e-9, 1e-6, 0.5 * margin, 0.999 * margin, 1.001 * margin, 2 * margin, 0.3]:
+        for eps in [0.0, 1e-12, 1e-9, 1e-6, 1e-3]:
+            K = base + shift * np.eye(n) + eps * D @ rng.normal(size=(n, n)) @ Di
+            ok = proves(Y, K)
+            assert np.linalg.eigvals(K).real.max() < 0.0 or not ok, (shift, eps)
+            proved += ok
+    assert proved >= 5  # and it does reach closed loops near the one it was made for
+    # the Lyapunov solution of an unstable closed loop is indefinite: no certificate
+    unstable = base + 2 * margin * np.eye(n)
+    assert not proves(lyap_certificate(unstable), unstable)
