@@ -17,7 +17,10 @@ Usage: ``python benchmarks/controller_step.py [--json] [--weights paper|tuned] [
 ``--json`` prints exactly one object:
 ``{"care_us": …, "compile_s": …, "backends": {NAME: {"step_us": …, "ratio_to_care": …,
 "residual": …, "fallbacks_per_step": …}}}`` where residual is the largest relative CARE residual
-over the timed steps and fallbacks_per_step the share of steps answered by a full solve.
+over the timed steps and fallbacks_per_step the share of steps answered by a full solve; the
+compiled backend adds ``refinements_per_step`` (chord steps on the start's Schur form) and
+``eigenvalue_proofs_per_step`` (the share of Hurwitz proofs that needed a second ``dgees``
+because the Lyapunov certificate did not reach).
 Target (issue 12): the fastest backend ≤ 0.04 × one scipy CARE.
 """
 
@@ -73,7 +76,7 @@ def make_law(name, model, Q_out, R, x_trim):
 
 
 def time_backend(name, model, Q_out, R, xs, z, passes, x_trim):
-    times, residual, full, steps = [], 0.0, 0, 0
+    times, residual, full, steps, refine, eig = [], 0.0, 0, 0, 0, 0
     for _ in range(passes):
         law = make_law(name, model, Q_out, R, x_trim)
         law.control(xs[0], z)  # cold start, not timed
@@ -84,8 +87,13 @@ def time_backend(name, model, Q_out, R, xs, z, passes, x_trim):
             residual = max(residual, law.last_solution.residual)
             steps += law.last_solution.newton_steps
             full += law.last_solution.method not in ("newton", "compiled")
+            if name == "compiled":  # [residual, Newton, refinement steps, proof, status]
+                _, _, k, proof, _ = law.plan.outputs
+                refine += int(k)
+                eig += proof == 2
     n = len(times)
-    return float(np.median(times)) / 1e3, residual, full / n, steps / n
+    extra = {"refinements_per_step": refine / n, "eigenvalue_proofs_per_step": eig / n}
+    return float(np.median(times)) / 1e3, residual, full / n, steps / n, extra
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -133,10 +141,9 @@ def main(argv: list[str] | None = None) -> int:
             results = {}
             time_care(100)
             for name in backends:
-                step_us, residual, full, newton = time_backend(
+                results[name] = time_backend(
                     name, model, Q_out, R, xs, z, args.passes, ac.trim_state
                 )
-                results[name] = (step_us, residual, full, newton)
                 time_care(100)
         finally:
             gc.enable()
@@ -151,8 +158,9 @@ def main(argv: list[str] | None = None) -> int:
                 "ratio_to_care": s / care_us,
                 "residual": r,
                 "fallbacks_per_step": full,
+                **(extra if name == "compiled" else {}),
             }
-            for name, (s, r, full, _) in results.items()
+            for name, (s, r, full, _, extra) in results.items()
         },
     }
     if args.json:
@@ -168,8 +176,14 @@ def main(argv: list[str] | None = None) -> int:
         f"{'backend':<8} {'step us':>9} {'/ CARE':>8} {'max resid':>10} {'full/step':>10} "
         f"{'Newton/step':>12}"
     )
-    for name, (s, r, full, newton) in results.items():
+    for name, (s, r, full, newton, _) in results.items():
         print(f"{name:<8} {s:9.1f} {s / care_us:8.3f} {r:10.2e} {full:10.3f} {newton:12.2f}")
+    extra = results["compiled"][4]
+    print(
+        f"compiled: {extra['refinements_per_step']:.2f} refinement steps per step, "
+        f"{extra['eigenvalue_proofs_per_step']:.3f} of the Hurwitz proofs by eigenvalues "
+        "(the rest by the Lyapunov certificate)"
+    )
     return 0
 
 
