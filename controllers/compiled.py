@@ -10,14 +10,16 @@ mathematics and proofs of its answer:
    Schur form of that closed loop (``dgees``, whose eigenvalues are the start's Hurwitz check);
 3. a Kleinman step T ← Lyap(A − E T₀, V + T₀ E T₀) (eq (6) in the E form of the CARE) by
    Bartels–Stewart (``dtrsyl`` on the Schur form), then, while the relative residual is above
-   ``goal`` (1e-12) and falls, refinement steps T ← T + D, (A − E T₀)ᵀ D + D (A − E T₀) = −R(T),
-   on the same Schur form (one ``dtrsyl`` each, no ``dgees``: a chord step, linearly convergent
-   at the rate of the Kleinman step's own contraction). Only if that stalls above ``goal`` does
-   the best T's closed loop get a Schur form of its own (a further Newton step). Why: the
-   acceptance residual tol (1e-10) alone left T up to 4e-9 (relative) and u up to 1.2e-8 of
-   ‖G x‖ from the exact solution in moderate turbulence (measured against a CARE solution
-   refined with a 40-digit residual; scipy's T was within 2e-15 there); a further Newton step
-   to polish it cost a ``dgees`` pair, a chord step costs a fifth of that;
+   ``goal`` (1e-14, near the rounding floor) and halves, refinement steps T ← T + D,
+   (A − E T₀)ᵀ D + D (A − E T₀) = −R(T), on the same Schur form (one ``dtrsyl`` each, no
+   ``dgees``: a chord step, linearly convergent at the rate of the Kleinman step's own
+   contraction). Only if that stalls above ``renew`` (1e-13) does the best T's closed loop get a
+   Schur form of its own (a further Newton step). Why: what the feed-forward and x make of T
+   amplifies its error; accepted at tol (1e-10), T was up to 4e-9 (relative) and u up to
+   1.2e-8 of ‖G x‖ from the exact solution in moderate turbulence, and at a residual of 1e-12
+   still 2e-10 and 1.3e-9 of ‖G x‖ (measured against a CARE solution refined with a 40-digit
+   residual; scipy's T and u were within 2e-14 of it); a further Newton step to polish cost a
+   ``dgees`` pair, a chord step a fifth of that;
 4. the acceptance checks of the returned T: relative residual ≤ tol (1e-10), the formula of
    :func:`~ftcsim.controllers.riccati.relative_residual`, and A − E T Hurwitz, proved by a
    Lyapunov certificate (Y from the Schur form at hand, Y > 0 and −(Kᵀ Y + Y K) > 0 verified by
@@ -100,12 +102,12 @@ PROOF: dict[int, str] = {
 # ipar layout (int64): header of sizes and flags, then the active index of each input
 _I_N, _I_MA, _I_M, _I_L, _I_K, _I_DEG, _I_STEPS, _I_EXTRAP, _I_HIST, _I_REFINE = range(10)
 _I_ACTIVE = 10  # m entries: the active index of each input, −1 for a failed one
-# fpar layout: A_const, E, RinvBt, V, W, f, center, inv_scale, coef, tol, goal, |V|_F
+# fpar layout: A_const, E, RinvBt, V, W, f, center, inv_scale, coef, tol, goal, renew, |V|_F
 # work layout: _W_MATS n × n matrices (slots below), G, powers of ξ, wr, wi, LAPACK work, g, u,
 # outputs; integers for LAPACK live in iwork (int32)
 (_W_A, _W_TE, _W_ACL, _W_S, _W_Z, _W_M1, _W_RES, _W_X, _W_TA, _W_H0, _W_H1, _W_H2, _W_T, _W_TB,
- _W_Y, _W_Q) = range(16)  # fmt: skip
-_W_MATS = 16
+ _W_Y, _W_Q, _W_ZT) = range(17)  # fmt: skip
+_W_MATS = 17
 _IW_LEN = 16
 #: outputs: residual, Newton steps (fresh Schur forms), refinement steps, proof, status, scratch
 _OUT_RES, _OUT_STEPS, _OUT_REFINE, _OUT_PROOF, _OUT_STATUS, _OUT_SCALE = range(6)
@@ -148,7 +150,8 @@ class StepPlan:
         f: np.ndarray,
         active: np.ndarray,
         tol: float = 1e-10,
-        goal: float = 1e-12,
+        goal: float = 1e-14,
+        renew: float = 1e-13,
         max_steps: int = 2,
         max_refine: int = 3,
         extrapolate: bool = True,
@@ -174,7 +177,7 @@ class StepPlan:
                 poly.center,
                 poly.inv_scale,
                 poly.coef,
-                [tol, goal, math.sqrt(float(np.sum(V * V)))],
+                [tol, goal, renew, math.sqrt(float(np.sum(V * V)))],
             ]
         ).astype(float)
         size = _W_MATS * n * n + ma * n + n * (poly.degree + 1) + 2 * n + 16 * n + n + m + _N_OUT
@@ -225,11 +228,11 @@ class StepPlan:
     @property
     def tol(self) -> float:
         """The residual every accepted T must reach."""
-        return float(self.fpar[-3])
+        return float(self.fpar[-4])
 
     def set_tol(self, value: float) -> None:
         """Change the acceptance residual (tests force a failed check with 0)."""
-        self.fpar[-3] = value
+        self.fpar[-4] = value
 
     @property
     def history(self) -> int:
@@ -247,6 +250,46 @@ class StepPlan:
 
 
 # -- the kernel --------------------------------------------------------------------------------
+
+
+@numba.njit(cache=True, nogil=True)
+def _mm(A, B, C):  # pragma: no cover - compiled
+    """C = A B. The inner loop is an axpy over a row (SIMD); a dot-product inner loop is not."""
+    n, p = A.shape
+    m = B.shape[1]
+    for i in range(n):
+        for j in range(m):
+            C[i, j] = 0.0
+        for k in range(p):
+            a = A[i, k]
+            for j in range(m):
+                C[i, j] += a * B[k, j]
+
+
+@numba.njit(cache=True, nogil=True)
+def _mtm(A, B, C):  # pragma: no cover - compiled
+    """C = Aᵀ B (axpy inner loop, as :func:`_mm`)."""
+    p, n = A.shape
+    m = B.shape[1]
+    for i in range(n):
+        for j in range(m):
+            C[i, j] = 0.0
+    for k in range(p):
+        for i in range(n):
+            a = A[k, i]
+            for j in range(m):
+                C[i, j] += a * B[k, j]
+
+
+@numba.njit(cache=True, nogil=True)
+def _mirror_upper(X, sign):  # pragma: no cover - compiled
+    """X ← sign · X with the upper triangle copied to the lower (exactly symmetric)."""
+    n = X.shape[0]
+    for i in range(n):
+        for j in range(i, n):
+            v = sign * X[i, j]
+            X[i, j] = v
+            X[j, i] = v
 
 
 @numba.njit(cache=True, nogil=True)
@@ -289,26 +332,28 @@ def _schur(buf, vs, wr, wi, work, iwork, vectors):  # pragma: no cover - compile
 def _closed_loop(A, E, T, TE, Acl):  # pragma: no cover - compiled
     """TE = T E; Acl = A − E T (= A − (T E)ᵀ, E and T symmetric)."""
     n = A.shape[0]
-    for i in range(n):
-        for j in range(n):
-            s = 0.0
-            for k in range(n):
-                s += T[i, k] * E[k, j]
-            TE[i, j] = s
+    _mm(T, E, TE)
     for i in range(n):
         for j in range(n):
             Acl[i, j] = A[i, j] - TE[j, i]
 
 
 @numba.njit(cache=True, nogil=True)
-def _start_schur(A, E, T, TE, Acl, S, Zc, wr, wi, lwork, iwork):  # pragma: no cover - compiled
-    """Closed loop of T and its real Schur form Acl = Z S Zᵀ (S, Zc hold Sᵀ, Zᵀ); (info, max Re)."""
+def _start_schur(A, E, T, TE, Acl, S, Zc, Zt, wr, wi, lwork, iwork):  # pragma: no cover
+    """Closed loop of T and its real Schur form Acl = Z S Zᵀ (S, Zc hold Sᵀ, Zᵀ; Zt holds Z).
+
+    Returns (info, max Re λ).
+    """
     n = A.shape[0]
     _closed_loop(A, E, T, TE, Acl)
     for i in range(n):  # S = Aclᵀ, so that LAPACK sees Acl
         for j in range(n):
             S[j, i] = Acl[i, j]
-    return _schur(S, Zc, wr, wi, lwork, iwork, True)
+    info, mx = _schur(S, Zc, wr, wi, lwork, iwork, True)
+    for i in range(n):
+        for j in range(n):
+            Zt[i, j] = Zc[j, i]
+    return info, mx
 
 
 @numba.njit(cache=True, nogil=True)
@@ -342,53 +387,27 @@ def _sylvester_schur(S, X, scale_out, iwork):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True, nogil=True)
-def _from_schur(Zc, X, M1):  # pragma: no cover - compiled
+def _from_schur(Zc, Zt, X, M1):  # pragma: no cover - compiled
     """X ← Z Y Zᵀ (exactly symmetric) from LAPACK's solution Y, which X holds as Yᵀ."""
-    n = X.shape[0]
-    # X_true = Z Y Zᵀ = Zcᵀ Ycᵀ Zc: M1 = Ycᵀ Zc
-    for i in range(n):
-        for j in range(n):
-            s = 0.0
-            for k in range(n):
-                s += X[k, i] * Zc[k, j]
-            M1[i, j] = s
-    for i in range(n):
-        for j in range(i, n):
-            s = 0.0
-            for k in range(n):
-                s += Zc[k, i] * M1[k, j]
-            X[i, j] = s
-    for i in range(n):
-        for j in range(i):
-            X[i, j] = X[j, i]
+    # X_true = Z Y Zᵀ = Zcᵀ Ycᵀ Zc = Zt (Ycᵀ Zc)
+    _mtm(X, Zc, M1)
+    _mm(Zt, M1, X)
+    _mirror_upper(X, 1.0)
 
 
 @numba.njit(cache=True, nogil=True)
-def _lyapunov(S, Zc, N, M1, X, scale_out, iwork):  # pragma: no cover - compiled
+def _lyapunov(S, Zc, Zt, N, M1, X, scale_out, iwork):  # pragma: no cover - compiled
     """Solve Aclᵀ X + X Acl = −N on the Schur form LAPACK returned (S, Zc hold Sᵀ, Zᵀ).
 
     With Acl = Z S Zᵀ and Y = Zᵀ X Z: Sᵀ Y + Y S = −Zᵀ N Z. X is returned exactly symmetric.
     """
-    n = S.shape[0]
-    # M1 = Zc N; X (as the right-hand side C) = −M1 Zcᵀ = −Zᵀ N Z, symmetrized
-    for i in range(n):
-        for j in range(n):
-            s = 0.0
-            for k in range(n):
-                s += Zc[i, k] * N[k, j]
-            M1[i, j] = s
-    for i in range(n):
-        for j in range(i, n):
-            s = 0.0
-            for k in range(n):
-                s += M1[i, k] * Zc[j, k]
-            X[i, j] = -s
-    for i in range(n):
-        for j in range(i):
-            X[i, j] = X[j, i]
+    # the right-hand side C = −Zᵀ N Z = −(Zc N) Zt, symmetrized
+    _mm(Zc, N, M1)
+    _mm(M1, Zt, X)
+    _mirror_upper(X, -1.0)
     if not _sylvester_schur(S, X, scale_out, iwork):
         return False
-    _from_schur(Zc, X, M1)
+    _from_schur(Zc, Zt, X, M1)
     return True
 
 
@@ -400,15 +419,9 @@ def _residual(A, E, T, V, TE, TA, Rm, norm_V):  # pragma: no cover - compiled
     :func:`~ftcsim.controllers.riccati.relative_residual` (T E T taken from its upper triangle).
     """
     n = A.shape[0]
-    for i in range(n):
-        for j in range(n):
-            s = 0.0
-            q = 0.0
-            for k in range(n):
-                s += T[i, k] * E[k, j]
-                q += T[i, k] * A[k, j]
-            TE[i, j] = s
-            TA[i, j] = q
+    _mm(T, E, TE)
+    _mm(T, A, TA)
+    _mm(TE, T, Rm)  # T E T first; each upper entry is read before it is overwritten below
     r2 = 0.0
     ta2 = 0.0
     tet2 = 0.0
@@ -416,9 +429,7 @@ def _residual(A, E, T, V, TE, TA, Rm, norm_V):  # pragma: no cover - compiled
         for j in range(n):
             ta2 += TA[i, j] * TA[i, j]
         for j in range(i, n):
-            tet = 0.0
-            for k in range(n):
-                tet += TE[i, k] * T[k, j]
+            tet = Rm[i, j]
             r = TA[j, i] + TA[i, j] - tet + V[i, j]
             Rm[i, j] = r
             Rm[j, i] = r
@@ -489,15 +500,12 @@ def _certifies(Y, A, E, T, Acl, Q, L):  # pragma: no cover - compiled
     must stay positive definite under that error (:func:`_verified_pd`).
     """
     n = Y.shape[0]
-    for i in range(n):  # Q = Y K̂ (the upper triangle is enough)
+    _mm(Y, Acl, Q)  # then Q ← −(Q + Qᵀ), pair by pair
+    for i in range(n):
         for j in range(i, n):
-            s = 0.0
-            t = 0.0
-            for k in range(n):
-                s += Y[i, k] * Acl[k, j]
-                t += Y[j, k] * Acl[k, i]
-            Q[i, j] = -(s + t)
-            Q[j, i] = Q[i, j]
+            v = -(Q[i, j] + Q[j, i])
+            Q[i, j] = v
+            Q[j, i] = v
     gn = n * _U / (1.0 - n * _U)
     gn1 = (n + 1) * _U / (1.0 - (n + 1) * _U)
     nY = _fro(Y)
@@ -508,7 +516,7 @@ def _certifies(Y, A, E, T, Acl, Q, L):  # pragma: no cover - compiled
 
 @numba.njit(cache=True, nogil=True)
 def _prove_hurwitz(
-    A, E, T, TE, Acl, S, Zc, M1, Y, Q, X, wr, wi, lwork, iwork, scale
+    A, E, T, TE, Acl, S, Zc, Zt, M1, Y, Q, X, wr, wi, lwork, iwork, scale
 ):  # pragma: no cover - compiled
     """Prove A − E T Hurwitz: a Lyapunov certificate, else eigenvalues; the :data:`PROOF` (0: not).
 
@@ -522,7 +530,7 @@ def _prove_hurwitz(
         for j in range(n):
             Y[i, j] = -1.0 if i == j else 0.0
     if _sylvester_schur(S, Y, scale, iwork):
-        _from_schur(Zc, Y, M1)
+        _from_schur(Zc, Zt, Y, M1)
         if _verified_pd(Y, X, 0.0) and _certifies(Y, A, E, T, Acl, Q, X):
             return 1
     for i in range(n):
@@ -569,7 +577,8 @@ def fpre_step(x, z, fpar, ipar, work, iwork, powers, index):  # pragma: no cover
     o += K
     tol = fpar[o]
     goal = fpar[o + 1]
-    norm_V = fpar[o + 2]
+    renew = fpar[o + 2]
+    norm_V = fpar[o + 3]
     # unpack work
     A = work[_W_A * nn : (_W_A + 1) * nn].reshape(n, n)
     TE = work[_W_TE * nn : (_W_TE + 1) * nn].reshape(n, n)
@@ -587,6 +596,7 @@ def fpre_step(x, z, fpar, ipar, work, iwork, powers, index):  # pragma: no cover
     Tb = work[_W_TB * nn : (_W_TB + 1) * nn].reshape(n, n)
     Y = work[_W_Y * nn : (_W_Y + 1) * nn].reshape(n, n)
     Q = work[_W_Q * nn : (_W_Q + 1) * nn].reshape(n, n)
+    Zt = work[_W_ZT * nn : (_W_ZT + 1) * nn].reshape(n, n)
     o = _W_MATS * nn
     G = work[o : o + ma * n].reshape(ma, n)
     o += ma * n
@@ -644,7 +654,7 @@ def fpre_step(x, z, fpar, ipar, work, iwork, powers, index):  # pragma: no cover
             for i in range(n):
                 for j in range(n):
                     T[i, j] = H0[i, j]
-        info, mx = _start_schur(A, E, T, TE, Acl, S, Zc, wr, wi, lwork, iwork)
+        info, mx = _start_schur(A, E, T, TE, Acl, S, Zc, Zt, wr, wi, lwork, iwork)
         if info != 0:
             out[_OUT_STATUS] = 3.0
             return 3
@@ -662,13 +672,12 @@ def fpre_step(x, z, fpar, ipar, work, iwork, powers, index):  # pragma: no cover
     # dtrsyl, no dgees). When the refinement stalls above goal and a Newton step is left, the best
     # T's closed loop gets its own Schur form and the corrections go on from it (the first is a
     # Kleinman step in correction form). The T of least residual is kept.
+    _mm(TE, T, Rm)
     for i in range(n):
         for j in range(i, n):
-            s = V[i, j]
-            for k in range(n):
-                s += TE[i, k] * T[k, j]
-            Rm[i, j] = s
-            Rm[j, i] = s
+            v = Rm[i, j] + V[i, j]
+            Rm[i, j] = v
+            Rm[j, i] = v
     for i in range(n):
         for j in range(n):
             T[i, j] = 0.0
@@ -679,7 +688,7 @@ def fpre_step(x, z, fpar, ipar, work, iwork, powers, index):  # pragma: no cover
     refined = 0
     fresh = True  # the Schur form belongs to the current T's closed loop
     while True:
-        if not _lyapunov(S, Zc, Rm, M1, X, scale, iwork):
+        if not _lyapunov(S, Zc, Zt, Rm, M1, X, scale, iwork):
             break
         for i in range(n):
             for j in range(n):
@@ -699,13 +708,13 @@ def fpre_step(x, z, fpar, ipar, work, iwork, powers, index):  # pragma: no cover
             break
         if res <= 0.5 * prev and chords < max_refine:
             continue
-        if steps >= max_steps:
+        if steps >= max_steps or best_res <= renew:
             break
         # the refinement stalled above goal: a Newton step from the best T, on its own Schur form
         for i in range(n):
             for j in range(n):
                 T[i, j] = Tb[i, j]
-        info, mx = _start_schur(A, E, T, TE, Acl, S, Zc, wr, wi, lwork, iwork)
+        info, mx = _start_schur(A, E, T, TE, Acl, S, Zc, Zt, wr, wi, lwork, iwork)
         if info != 0 or not mx < 0.0:
             break
         res = _residual(A, E, T, V, TE, TA, Rm, norm_V)
@@ -724,7 +733,7 @@ def fpre_step(x, z, fpar, ipar, work, iwork, powers, index):  # pragma: no cover
     res = best_res
 
     # 4. the proof: A − E T Hurwitz (also forms TE and Acl of the accepted T)
-    proof = _prove_hurwitz(A, E, T, TE, Acl, S, Zc, M1, Y, Q, X, wr, wi, lwork, iwork, scale)
+    proof = _prove_hurwitz(A, E, T, TE, Acl, S, Zc, Zt, M1, Y, Q, X, wr, wi, lwork, iwork, scale)
     if proof == 0:
         out[_OUT_STATUS] = 4.0
         return 4
@@ -764,12 +773,7 @@ def fpre_step(x, z, fpar, ipar, work, iwork, powers, index):  # pragma: no cover
             H1[i, j] = H0[i, j]
             H0[i, j] = T[i, j]
     ipar[_I_HIST] = min(h + 1, 3)
-    for a in range(ma):
-        for j in range(n):
-            s = 0.0
-            for k in range(n):
-                s += RinvBt[a, k] * T[k, j]
-            G[a, j] = s
+    _mm(RinvBt, T, G)
     for i in range(m):
         a = ipar[_I_ACTIVE + i]
         if a < 0:
@@ -828,9 +832,11 @@ class CompiledFPRELaw(FPRELaw):
         Relative residual every accepted T must reach (1e-10, as the newton backend).
     goal : float
         A T above this residual is refined by further corrections on the Schur form at hand
-        while its residual falls (at most ``max_refine``): the forward error of T is then its
-        rounding floor (≈ 1e-13 relative on the shipped scenarios) rather than up to
-        cond × tol (4e-9 measured in turbulence with tol alone).
+        while its residual halves (at most ``max_refine`` per Schur form): T and u then agree
+        with the exact solution to ≈ 1e-11 (module docstring) rather than to cond × tol.
+    renew : float
+        A refinement that stalls above this residual gets a fresh Schur form (a Newton step)
+        while ``max_steps`` allows.
     max_steps : int
         Newton steps (fresh Schur forms) allowed per call.
     max_refine : int
@@ -853,7 +859,8 @@ class CompiledFPRELaw(FPRELaw):
         f: np.ndarray | None = None,
         x_probe: np.ndarray | None = None,
         tol: float = 1e-10,
-        goal: float = 1e-12,
+        goal: float = 1e-14,
+        renew: float = 1e-13,
         max_steps: int = 2,
         max_refine: int = 3,
     ) -> None:
@@ -882,6 +889,7 @@ class CompiledFPRELaw(FPRELaw):
             self.active,
             tol=tol,
             goal=goal,
+            renew=renew,
             max_steps=max_steps,
             max_refine=max_refine,
         )

@@ -7,7 +7,7 @@ on:
 jobs:
   regress:
     runs-on: ubuntu-latest
-    timeout-minutes: 30
+    timeout-minutes: 75
     steps:
       - uses: actions/checkout@v4
       - uses: actions/setup-python@v5
@@ -37,6 +37,11 @@ jobs:
       - name: Nightly-marked tests (campaign kills, Dask scheduler and workers on loopback)
         if: always()
         run: python3 -m pytest -m nightly tests/test_campaign.py
+      - name: The compiled step against scipy at every control step of every shipped scenario
+        if: always()
+        # 50 scenarios, 60 s each on the SDC plant, a scipy CARE beside every compiled step:
+        # ~27 min on a 2-core VM shared with other jobs (load ~10), less on a quiet runner
+        run: python3 -m pytest -m nightly tests/test_controllers_compiled.py
       - name: Keep the campaign reports
         if: always()
         uses: actions/upload-artifact@v4
