@@ -79,3 +79,7 @@ mismatch:
     airspeed_fps:
       noise_sigma: 0.5
   seed: 1
+criteria:
+  # the gusts alone move the aircraft past the default band in single samples: judge each
+  # signal's RMS over the last 5 s (harness/verdict.py)
+  recovery: {window_s: 5.0}
