@@ -40,7 +40,10 @@ jobs:
       - name: The compiled step against scipy at every control step of every shipped scenario
         if: always()
         # 50 scenarios, 60 s each on the SDC plant, a scipy CARE beside every compiled step:
-        # ~27 min on a 2-core VM shared with other jobs (load ~10), less on a quiet runner
+        # ~27 min on a 2-core VM shared with other jobs (load ~10), ~11 min at load ~4 with one
+        # BLAS thread (scipy's threads fight over 2 cores: ~60 ms a CARE instead of ~1 ms)
+        env:
+          OPENBLAS_NUM_THREADS: "1"
         run: python3 -m pytest -m nightly tests/test_controllers_compiled.py
       - name: Keep the campaign reports
         if: always()

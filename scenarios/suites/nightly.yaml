@@ -374,13 +374,15 @@ cases:
     plant: jsbsim
   - id: mismatch-sensor-delay-150ms-jsbsim
     # a saturated roll limit cycle (p about ±0.7 rad/s, the ailerons on their stops): the cycle's
-    # phase is sensitive to rounding, so compare the verdict and the amplitude, not the histories
+    # phase is sensitive to rounding, so compare the verdict and the amplitude both ways, not the
+    # histories (the signed peak flips between +0.364 and -0.365 rad with the last bits)
     scenario: ../mismatch/sensor-delay-150ms.yaml
     plant: jsbsim
     metrics:
       - status
       - verdict
-      - {name: peaks.phi_rad.value, atol: 0.05}
+      - {name: extrema.phi_rad.max, atol: 0.05}
+      - {name: extrema.phi_rad.min, atol: 0.05}
     columns: []
   - id: mismatch-done-when-jsbsim
     # the issue's one-file case: lateral derivatives x0.7, moderate turbulence, 50 ms of sensor
