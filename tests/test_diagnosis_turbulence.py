@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from test_diagnosis import _excitation  # the same persistent excitation as the still-air tests
 
 from ftcsim.aircraft import dc8
 from ftcsim.controllers.diagnosis import DiagnosisConfig, SurfaceDiagnoser
@@ -67,12 +68,6 @@ def _config(design: str | None, **kw) -> DiagnosisConfig:
     )
     base.update(kw)
     return DiagnosisConfig(**base)
-
-
-def _excitation(t: float) -> np.ndarray:
-    f = np.array([[0.23, 0.71, 1.3], [0.31, 0.83, 1.7], [0.27, 0.61, 1.1]])
-    amp = np.array([0.01, 0.03, 0.03])
-    return amp * np.sin(2 * np.pi * f * t).sum(axis=1) / 3.0
 
 
 def _fly(design: str | None, duration_s: float, rudder_eta: float | None = None, seed: int = 1):
