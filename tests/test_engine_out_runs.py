@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import collections
 import copy
 import json
 from pathlib import Path
@@ -179,28 +178,14 @@ def test_one_engine_fails_once(tmp_path, capsys):
     assert "faults[1].engine: engine 2 already has a fault (faults[0])" in capsys.readouterr().err
 
 
-class _Delayed:
-    """The law fed its measurements ``n`` control periods late (a pure transport delay)."""
-
-    def __init__(self, law, n: int):
-        self._law, self._buf = law, collections.deque(maxlen=n + 1)
-
-    def __getattr__(self, name):
-        return getattr(self._law, name)
-
-    def control(self, t, x, z):
-        self._buf.append(np.array(x))
-        return self._law.control(t, self._buf[0], z)
-
-
 @pytest.mark.nightly  # a 60 s closed-loop run; the synthetic-record test covers it in CI
-def test_a_healthy_run_with_150_ms_of_delay_is_ok_but_fails(ac):
+def test_a_healthy_run_with_150_ms_of_delay_is_ok_but_fails():
     # issue 11: the tuned healthy law with every measurement 150 ms (9 periods) late falls into
     # a saturated roll limit cycle (p about ±0.6 rad/s), inside the envelope: status ok, and the
     # verdict must say fail
-    sc = with_plant(load_scenario(ROOT / "scenarios/tuned/healthy.yaml"), "nonlinear")
-    law = _Delayed(build_law(sc, ac.sdc_model("consistent")), 9)
-    res = run_scenario(sc, progress=False, law=law)
+    # late through the harness's own sensor layer (mismatch.sensors.delay_s = 0.15 s)
+    sc = with_plant(load_scenario(ROOT / "scenarios/mismatch/sensor-delay-150ms.yaml"), "nonlinear")
+    res = run_scenario(sc, progress=False)
     m = compute_metrics(res)
     p, t = res.recorder.columns()["P_radps"], res.recorder.t_s
     assert res.status == "ok"

@@ -10,7 +10,6 @@ on one that fails: the recovery band, the criteria's limits and the recovery tim
 
 from __future__ import annotations
 
-import collections
 import math
 from pathlib import Path
 
@@ -18,11 +17,9 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
-import numpy as np
 
-from ftcsim.aircraft import dc8
 from ftcsim.harness.metrics import compute_metrics
-from ftcsim.harness.runner import build_law, run_scenario
+from ftcsim.harness.runner import run_scenario
 from ftcsim.harness.scenario import load_scenario, with_plant
 from ftcsim.harness.verdict import altitude_history_ft, load_factor
 
@@ -31,29 +28,11 @@ OUT = Path(__file__).resolve().parent
 DEG = 180.0 / math.pi
 
 
-class _Delayed:
-    """The scenario's law fed its measurements ``n`` control periods late."""
-
-    def __init__(self, law, n: int):
-        self._law, self._buf = law, collections.deque(maxlen=n + 1)
-
-    def __getattr__(self, name):
-        return getattr(self._law, name)
-
-    def control(self, t, x, z):
-        self._buf.append(np.array(x))
-        return self._law.control(t, self._buf[0], z)
-
-
-def _run(path: Path, plant: str | None = None, delay_periods: int = 0):
+def _run(path: Path, plant: str | None = None):
     sc = load_scenario(path)
     if plant is not None:
         sc = with_plant(sc, plant)
-    law = None
-    if delay_periods:
-        model = dc8.cruise(sc.aircraft_path()).sdc_model(sc.model.sdc_variant)
-        law = _Delayed(build_law(sc, model), delay_periods)
-    res = run_scenario(sc, progress=False, law=law)
+    res = run_scenario(sc, progress=False)
     cols = dict(res.recorder.columns())
     h, _ = altitude_history_ft(cols)
     cols["dh_ft"] = h - h[0]
@@ -103,12 +82,12 @@ def engine_out() -> Path:
     return path
 
 
-def verdict(cases: dict[str, tuple[Path, int]]) -> Path:
+def verdict(cases: dict[str, Path]) -> Path:
     """The signals the verdict reads, with the band and the limits, for passing and failing runs.
 
-    ``cases`` maps a label to (scenario, measurement delay in control periods).
+    ``cases`` maps a label to its scenario, flown on the exact plant.
     """
-    runs = {name: _run(p, "nonlinear", n) for name, (p, n) in cases.items()}
+    runs = {name: _run(p, "nonlinear") for name, p in cases.items()}
     fig, axes = plt.subplots(2, 2, figsize=(11, 6.6), sharex=True)
     styles = [("-", "0.25"), ("--", "tab:red"), ("-", "tab:blue")]
     crit = next(iter(runs.values()))[1]["criteria"]
@@ -173,14 +152,11 @@ def main() -> None:
         engine_out(),
         verdict(
             {
-                "rudder lost, NPA": (ROOT / "scenarios/tuned/npa.yaml", 0),
-                "rudder stuck at 0.25 rad, NPA": (
-                    ROOT / "scenarios/faults/stuck-rudder-hard.yaml",
-                    0,
-                ),
+                "rudder lost, NPA": ROOT / "scenarios/tuned/npa.yaml",
+                "rudder stuck at 0.25 rad, NPA": ROOT / "scenarios/faults/stuck-rudder-hard.yaml",
+                # the sensor layer's delay (mismatch.sensors.delay_s: 9 control periods)
                 "healthy (no fault), states 150 ms late": (
-                    ROOT / "scenarios/tuned/healthy.yaml",
-                    9,
+                    ROOT / "scenarios/mismatch/sensor-delay-150ms.yaml"
                 ),
             }
         ),
