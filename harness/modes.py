@@ -291,6 +291,11 @@ def mismatch_modes(sc, plants: Sequence[str] | None = None) -> dict:
     return out
 
 
+def _opt(v: float | None, spec: str) -> str:
+    """``format(v, spec)``, or "-" where a mode has no value (a real mode's damping ratio)."""
+    return "-" if v is None else format(v, spec)
+
+
 def format_mismatch_table(result: dict) -> str:
     """:func:`mismatch_modes` as text (what ``ftcsim compare modes --scenario`` prints)."""
     lines = [
@@ -308,14 +313,11 @@ def format_mismatch_table(result: dict) -> str:
         ]
         for r in p["rows"]:
             a, b = r["plant"], r["model"]
-
-            def z(v):
-                return f"{v:.4f}" if v is not None else "-"
-
-            dz = f"{r['dzeta']:+.4f}" if r["dzeta"] is not None else "-"
+            dz = _opt(r["dzeta"], "+.4f")
             lines.append(
                 f"{r['mode']:<14}{a['wn_radps']:>10.4f}{b['wn_radps']:>10.4f}"
-                f"{r['dwn_pct']:>+9.2f}{z(a['zeta']):>12}{z(b['zeta']):>12}{dz:>9}"
+                f"{r['dwn_pct']:>+9.2f}{_opt(a['zeta'], '.4f'):>12}"
+                f"{_opt(b['zeta'], '.4f'):>12}{dz:>9}"
             )
     lines += ["", "wn in rad/s (|lambda| = 1/tau for the real roll and spiral modes)."]
     return "\n".join(lines)
@@ -335,15 +337,11 @@ def format_table(result: dict) -> str:
     ]
     for r in result["rows"]:
         a, b = r["jsbsim"], r["exact"]
-
-        def z(v):
-            return f"{v:.4f}" if v is not None else "-"
-
-        dz = f"{r['dzeta']:+.4f}" if r["dzeta"] is not None else "-"
+        dz = _opt(r["dzeta"], "+.4f")
         verdict = ("ok" if r["within_tolerance"] else "OUT") if r["compared"] else "not compared"
         lines.append(
             f"{r['mode']:<22}{a['wn_radps']:>11.4f}{b['wn_radps']:>11.4f}{r['dwn_pct']:>+8.2f}"
-            f"{z(a['zeta']):>13}{z(b['zeta']):>12}{dz:>9}  {verdict}"
+            f"{_opt(a['zeta'], '.4f'):>13}{_opt(b['zeta'], '.4f'):>12}{dz:>9}  {verdict}"
         )
     lines.append("")
     lines.append(
