@@ -771,7 +771,6 @@ class SurfaceDiagnoser:
         # a change was significant in itself: the offset needs no second significance test
         kind, eta, pos = self._classify(est, i, offset_z=0.0 if is_change else None)
         self._onset[i] = self._change_onset[i] = None
-        placeholder = Diagnosis(effectiveness=np.ones(self.m))
         decl = Declaration(
             time_s=t_s,
             onset_s=float(onset),  # type: ignore[arg-type]
@@ -780,25 +779,28 @@ class SurfaceDiagnoser:
             eta=eta,
             position_rad=pos,
             changed=is_change,
-            diagnosis=placeholder,
+            diagnosis=self._whole_diagnosis(x, also=(i, eta, pos)),
             estimate=est,
         )
-        self._declared[i] = decl
-        whole = self._whole_diagnosis(x)
-        decl = Declaration(**{**decl.__dict__, "diagnosis": whole})
         self._declared[i] = decl
         self.declarations.append(decl)
         return decl
 
-    def _whole_diagnosis(self, x: np.ndarray) -> Diagnosis:
-        """Effectiveness of every surface and the disturbance of the stuck ones, at x."""
+    def _whole_diagnosis(self, x: np.ndarray, also: tuple[int, float, float | None]) -> Diagnosis:
+        """Effectiveness of every surface and the disturbance of the stuck ones, at x.
+
+        ``also`` is the surface being declared now, with its η and position: it counts as
+        declared (in place of any earlier declaration of that surface).
+        """
+        acting = {i: (d.eta, d.position_rad) for i, d in self._declared.items()}
+        acting[also[0]] = (also[1], also[2])
         eta = np.ones(self.m)
         dist = np.zeros(self.n)
         any_dist = False
         B = np.asarray(self.model.B(x), dtype=float)
-        for i, decl in self._declared.items():
-            eta[i] = decl.eta
-            if decl.position_rad is not None:
-                dist = dist + B[:, i] * decl.position_rad
+        for i, (eta_i, pos) in acting.items():
+            eta[i] = eta_i
+            if pos is not None:
+                dist = dist + B[:, i] * pos
                 any_dist = True
         return Diagnosis(effectiveness=eta, disturbance=dist if any_dist else None)
