@@ -18,10 +18,12 @@ Usage: ``python benchmarks/controller_step.py [--json] [--weights paper|tuned] [
 ``{"care_us": …, "compile_s": …, "backends": {NAME: {"step_us": …, "ratio_to_care": …,
 "residual": …, "fallbacks_per_step": …}}}`` where residual is the largest relative CARE residual
 over the timed steps and fallbacks_per_step the share of steps answered by a full solve; the
-compiled backend adds ``refinements_per_step`` (chord steps on the start's Schur form) and
-``eigenvalue_proofs_per_step`` (the share of Hurwitz proofs that needed a second ``dgees``
-because the Lyapunov certificate did not reach).
-Target (issue 12): the fastest backend ≤ 0.04 × one scipy CARE.
+compiled backend adds ``refinements_per_step`` (chord steps on the kept factors of the Lyapunov
+operator), ``factorizations_per_step`` (fresh factorizations of it) and
+``eigenvalue_proofs_per_step`` (the share of Hurwitz proofs that needed a ``dgees`` because the
+Lyapunov certificate did not reach).
+Targets: issue 12, the fastest backend ≤ 0.04 × one scipy CARE; issue 23, ≤ 0.03 (the median
+of three runs).
 """
 
 from __future__ import annotations
@@ -76,7 +78,7 @@ def make_law(name, model, Q_out, R, x_trim):
 
 
 def time_backend(name, model, Q_out, R, xs, z, passes, x_trim):
-    times, residual, full, steps, refine, eig = [], 0.0, 0, 0, 0, 0
+    times, residual, full, steps, refine, eig, factors = [], 0.0, 0, 0, 0, 0, 0
     for _ in range(passes):
         law = make_law(name, model, Q_out, R, x_trim)
         law.control(xs[0], z)  # cold start, not timed
@@ -87,12 +89,17 @@ def time_backend(name, model, Q_out, R, xs, z, passes, x_trim):
             residual = max(residual, law.last_solution.residual)
             steps += law.last_solution.newton_steps
             full += law.last_solution.method not in ("newton", "compiled")
-            if name == "compiled":  # [residual, Newton, refinement steps, proof, status]
-                _, _, k, proof, _ = law.plan.outputs
+            if name == "compiled":  # [residual, factorizations, chord steps, proof, status]
+                _, f, k, proof, _ = law.plan.outputs
                 refine += int(k)
+                factors += int(f)
                 eig += proof == 2
     n = len(times)
-    extra = {"refinements_per_step": refine / n, "eigenvalue_proofs_per_step": eig / n}
+    extra = {
+        "refinements_per_step": refine / n,
+        "factorizations_per_step": factors / n,
+        "eigenvalue_proofs_per_step": eig / n,
+    }
     return float(np.median(times)) / 1e3, residual, full / n, steps / n, extra
 
 
@@ -180,7 +187,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{name:<8} {s:9.1f} {s / care_us:8.3f} {r:10.2e} {full:10.3f} {newton:12.2f}")
     extra = results["compiled"][4]
     print(
-        f"compiled: {extra['refinements_per_step']:.2f} refinement steps per step, "
+        f"compiled: {extra['refinements_per_step']:.2f} chord steps and "
+        f"{extra['factorizations_per_step']:.3f} factorizations per step, "
         f"{extra['eigenvalue_proofs_per_step']:.3f} of the Hurwitz proofs by eigenvalues "
         "(the rest by the Lyapunov certificate)"
     )

@@ -5,39 +5,46 @@ One call of :func:`fpre_step` does what :class:`~ftcsim.controllers.fpre.FPRELaw
 mathematics and proofs of its answer:
 
 1. A(x) from the model's monomial table (:mod:`ftcsim.controllers.polynomial`), in place;
-2. the start T₀: the quadratic extrapolation 3 T₋₁ − 3 T₋₂ + T₋₃ of the last accepted solutions
-   (linear with two, T₋₁ with one), replaced by T₋₁ if its closed loop is not Hurwitz; the real
-   Schur form of that closed loop (``dgees``, whose eigenvalues are the start's Hurwitz check);
-3. a Kleinman step T ← Lyap(A − E T₀, V + T₀ E T₀) (eq (6) in the E form of the CARE) by
-   Bartels–Stewart (``dtrsyl`` on the Schur form), then, while the relative residual is above
-   ``goal`` (1e-14, near the rounding floor) and halves, refinement steps T ← T + D,
-   (A − E T₀)ᵀ D + D (A − E T₀) = −R(T), on the same Schur form (one ``dtrsyl`` each, no
-   ``dgees``: a chord step, linearly convergent at the rate of the Kleinman step's own
-   contraction). Only if that stalls above ``renew`` (1e-13) does the best T's closed loop get a
-   Schur form of its own (a further Newton step). Why: what the feed-forward and x make of T
-   amplifies its error; accepted at tol (1e-10), T was up to 4e-9 (relative) and u up to
-   1.2e-8 of ‖G x‖ from the exact solution in moderate turbulence, and at a residual of 1e-12
-   still 2e-10 and 1.3e-9 of ‖G x‖ (measured against a CARE solution refined with a 40-digit
-   residual; scipy's T and u were within 2e-14 of it); a further Newton step to polish cost a
-   ``dgees`` pair, a chord step a fifth of that;
+2. the start T₀: of the last accepted T and its extrapolation 3 T₋₁ − 3 T₋₂ + T₋₃ (linear with
+   two), the one of smaller CARE residual at this A(x). In smooth flight the extrapolation wins
+   by three orders (5e-7 against 7e-4 on the benchmark's trajectory); with noisy sensors in
+   moderate turbulence it loses (median 1.3e-3 against 4.6e-4), because x is rough;
+3. Newton's corrections T ← T + D, (A − E T_f)ᵀ D + D (A − E T_f) = −R(T), on the kept
+   factorization of the Lyapunov operator of a recent closed loop A_f − E T_f: a Kleinman step
+   (eq (6) in correction form) when that closed loop is T's own, a chord step otherwise,
+   linearly convergent (measured: the residual falls ≈ 100-fold per step in turbulence whether
+   the factors are 1 or 10 periods old). The operator on symmetric matrices is a p × p matrix
+   (p = n(n + 1)/2 = 36), factored and inverted once (≈ 12 µs) and kept across calls, so a
+   correction costs one p × p product and a residual (≈ 1 µs together) and no Schur form at all.
+   The corrections go on while the relative residual is above ``goal`` (1e-14, near the
+   rounding floor) and falls by ``rate`` (½) per step; when it falls slower, the best T's closed
+   loop is factored afresh. Why so deep: what the feed-forward and x make of T amplifies its
+   error; accepted at tol (1e-10), T was up to 4e-9 (relative) and u up to 1.2e-8 of ‖G x‖ from
+   the exact solution in moderate turbulence, and at a residual of 1e-12 still 2e-10 and 1.3e-9
+   of ‖G x‖ (measured against a CARE solution refined with a 40-digit residual);
 4. the acceptance checks of the returned T: relative residual ≤ tol (1e-10), the formula of
    :func:`~ftcsim.controllers.riccati.relative_residual`, and A − E T Hurwitz, proved by a
-   Lyapunov certificate (Y from the Schur form at hand, Y > 0 and −(Kᵀ Y + Y K) > 0 verified by
-   Cholesky factorizations with rounding-error margins, K the exact A − E T) or, where that
-   certificate does not reach, by the eigenvalues of a second ``dgees``;
+   Lyapunov certificate (Y > 0 and −(Kᵀ Y + Y K) > 0 verified by Cholesky factorizations with
+   rounding-error margins, K the exact A − E T). Y solves A_fᵀ Y + Y A_f = −I on the kept
+   factors and is kept too; when it no longer certifies the new K it is moved towards K's own
+   by chord steps (at most three), then the accepted T's closed loop is factored afresh, and
+   only then are the eigenvalues of a ``dgees`` Schur form the proof;
 5. the gain G = R⁻¹ Bᵀ T (eq (19)) and the feed-forward g = (T E − Aᵀ)⁻¹ (W z − T f) (eq (23), one
    ``dgesv``), u = R⁻¹ Bᵀ g − G x (eq (18)), scattered to the full input vector.
 
-Any failed check returns a status code instead (:data:`STATUS`); the caller then takes the
-scipy reference path for that call (:class:`CompiledFPRELaw` does, and logs it).
+Any failed check returns a status code instead (:data:`STATUS`) and drops the kept factors; the
+caller then takes the scipy reference path for that call (:class:`CompiledFPRELaw` does, and
+logs it). The kept factors make a call's arithmetic depend on the calls before it (which
+closed loop was factored last), as the warm start already did: a run is still bit-identical to
+itself, and every accepted answer meets the same residual and proof.
 
-Why numba, not Cython or a C extension: the kernel is ~300 lines of loops over 8 × 8 arrays plus
-three LAPACK calls, and numba compiles it from Python source at first use with ``cache=True``
-(once per machine, ≈ 10 s), so the project keeps a pure-Python wheel with no compiler in the
-install path and no per-platform builds; it reaches the very LAPACK scipy ships, through
-``scipy.linalg.cython_lapack`` (symbols bound by name with ``llvmlite.binding.add_symbol``, so the
-cached machine code stays valid across processes). A C extension would save only the ≈ 0.5 µs
-call overhead, at the cost of a build toolchain and a LAPACK link on every platform.
+Why numba, not Cython or a C extension: the kernel is ~400 lines of loops over 8 × 8 and 36 × 36
+arrays plus two LAPACK calls, and numba compiles it from Python source at first use with
+``cache=True`` (once per machine, ≈ 10 s), so the project keeps a pure-Python wheel with no
+compiler in the install path and no per-platform builds; it reaches the very LAPACK scipy ships,
+through ``scipy.linalg.cython_lapack`` (symbols bound by name with ``llvmlite.binding.add_symbol``,
+so the cached machine code stays valid across processes). A C extension would save only the ≈ 0.5
+µs call overhead, at the cost of a build toolchain and a LAPACK link on every platform.
 
 Layout: the kernel stores matrices in C order; LAPACK reads column-major, so a buffer holding M
 is seen by LAPACK as Mᵀ. Each call below says which one it passes.
@@ -73,13 +80,12 @@ __all__ = [
 ]
 
 # -- LAPACK by symbol name (cacheable), from the LAPACK scipy ships ------------------------------
-for _name in ("dgees", "dtrsyl", "dgesv"):
+for _name in ("dgees", "dgesv"):
     _llvm.add_symbol(
         f"ftcsim_{_name}", get_cython_function_address("scipy.linalg.cython_lapack", _name)
     )
 _vp = types.voidptr
 _dgees = types.ExternalFunction("ftcsim_dgees", types.void(*([_vp] * 15)))
-_dtrsyl = types.ExternalFunction("ftcsim_dtrsyl", types.void(*([_vp] * 13)))
 _dgesv = types.ExternalFunction("ftcsim_dgesv", types.void(*([_vp] * 8)))
 
 #: Status codes of :func:`fpre_step` (0: accepted) and the fallback reason each stands for.
@@ -87,7 +93,7 @@ STATUS: dict[int, str] = {
     0: "ok",
     1: "cold start",
     2: "warm start not stabilizing",
-    3: "Lyapunov failure (Schur form or singular Sylvester operator)",
+    3: "singular Lyapunov operator (two closed-loop eigenvalues sum to zero)",
     4: "Newton iterate not stabilizing",
     5: "residual above tolerance after the allowed Newton steps",
     6: "T E - A^T singular (feed-forward)",
@@ -95,25 +101,38 @@ STATUS: dict[int, str] = {
 
 #: How an accepted call proved its closed loop Hurwitz (``StepPlan.outputs[3]``).
 PROOF: dict[int, str] = {
-    1: "Lyapunov certificate from this call's Schur form",
+    1: "Lyapunov certificate on the kept factors of a nearby closed loop",
     2: "eigenvalues of the closed loop's real Schur form",
 }
 
 # ipar layout (int64): header of sizes and flags, then the active index of each input
-_I_N, _I_MA, _I_M, _I_L, _I_K, _I_DEG, _I_STEPS, _I_EXTRAP, _I_HIST, _I_REFINE = range(10)
-_I_ACTIVE = 10  # m entries: the active index of each input, −1 for a failed one
-# fpar layout: A_const, E, RinvBt, V, W, f, center, inv_scale, coef, tol, goal, renew, |V|_F
-# work layout: _W_MATS n × n matrices (slots below), G, powers of ξ, wr, wi, LAPACK work, g, u,
-# outputs; integers for LAPACK live in iwork (int32)
+(_I_N, _I_MA, _I_M, _I_L, _I_K, _I_DEG, _I_STEPS, _I_EXTRAP, _I_HIST, _I_REFINE,
+ _I_LU) = range(11)  # fmt: skip
+_I_ACTIVE = 11  # m entries: the active index of each input, −1 for a failed one
+# ipar[_I_LU], the kept factors of the Lyapunov operator: 0 none, 1 held (no certificate yet),
+# 2 held with a certificate Y verified positive definite, 3 held, their certificate not > 0
+# fpar layout: A_const, E, RinvBt, V, W, f, center, inv_scale, coef, tol, goal, renew, rate,
+# |V|_F
+# work layout: _W_MATS n × n matrices (slots below), G, powers of ξ, wr, wi, LAPACK work, the
+# Lyapunov operator's factors (p × p, p = n(n + 1)/2), a p-vector, g, u, outputs; integers for
+# LAPACK and the factors' pivots live in iwork (int32)
 (_W_A, _W_TE, _W_ACL, _W_S, _W_Z, _W_M1, _W_RES, _W_X, _W_TA, _W_H0, _W_H1, _W_H2, _W_T, _W_TB,
- _W_Y, _W_Q, _W_ZT) = range(17)  # fmt: skip
+ _W_Y, _W_Q, _W_TB2) = range(17)  # fmt: skip
 _W_MATS = 17
 _IW_LEN = 16
-#: outputs: residual, Newton steps (fresh Schur forms), refinement steps, proof, status, scratch
+_Y_UPDATES = 3  # chord steps of the certificate per call before its closed loop is factored
+#: outputs: residual, factorizations, chord steps, proof, status, scratch
 _OUT_RES, _OUT_STEPS, _OUT_REFINE, _OUT_PROOF, _OUT_STATUS, _OUT_SCALE = range(6)
 _N_OUT = 6
 # unit roundoff and γ_k = k u / (1 − k u) of the error bounds in the Hurwitz certificate
 _U = 2.0**-53
+
+
+def _input_factor(E: np.ndarray, rank: int) -> np.ndarray:
+    """Bh (n × rank), Bh Bhᵀ = E = B R⁻¹ Bᵀ of ``rank`` active inputs (E's top eigenpairs)."""
+    lam, vec = np.linalg.eigh(0.5 * (E + E.T))
+    top = np.argsort(lam)[::-1][:rank]
+    return np.ascontiguousarray(vec[:, top] * np.sqrt(np.maximum(lam[top], 0.0)))
 
 
 @dataclass(frozen=True, eq=False)
@@ -152,8 +171,9 @@ class StepPlan:
         tol: float = 1e-10,
         goal: float = 1e-14,
         renew: float = 1e-13,
+        rate: float = 0.5,
         max_steps: int = 2,
-        max_refine: int = 3,
+        max_refine: int = 6,
         extrapolate: bool = True,
     ) -> StepPlan:
         """Pack one law's constants (E, R⁻¹Bᵀ of its active inputs, V, W, f) and A(x) table."""
@@ -164,7 +184,7 @@ class StepPlan:
         K = poly.coef.size
         active_idx = np.full(m, -1, dtype=np.int64)
         active_idx[np.flatnonzero(active)] = np.arange(ma)
-        header = [n, ma, m, n_out, K, poly.degree, max_steps, int(extrapolate), 0, max_refine]
+        header = [n, ma, m, n_out, K, poly.degree, max_steps, int(extrapolate), 0, max_refine, 0]
         ipar = np.concatenate([np.array(header, dtype=np.int64), active_idx])
         fpar = np.concatenate(
             [
@@ -177,15 +197,18 @@ class StepPlan:
                 poly.center,
                 poly.inv_scale,
                 poly.coef,
-                [tol, goal, renew, math.sqrt(float(np.sum(V * V)))],
+                _input_factor(E, ma).ravel(),
+                [tol, goal, renew, rate, math.sqrt(float(np.sum(V * V)))],
             ]
         ).astype(float)
-        size = _W_MATS * n * n + ma * n + n * (poly.degree + 1) + 2 * n + 16 * n + n + m + _N_OUT
+        p = n * (n + 1) // 2
+        size = _W_MATS * n * n + ma * n + n * (poly.degree + 1) + 18 * n + 2 * p * p + 3 * p + n + m
+        size += _N_OUT
         return cls(
             fpar=fpar,
             ipar=ipar,
             work=np.zeros(size),
-            iwork=np.zeros(_IW_LEN + 2 * n, dtype=np.int32),
+            iwork=np.zeros(_IW_LEN + 2 * n + p, dtype=np.int32),
             powers=np.ascontiguousarray(poly.powers, dtype=np.int64),
             index=np.ascontiguousarray(poly.index, dtype=np.int64),
             n=n,
@@ -222,7 +245,7 @@ class StepPlan:
 
     @property
     def outputs(self) -> np.ndarray:
-        """[residual, Newton steps, refinement steps, proof (:data:`PROOF`), status] (view)."""
+        """[residual, factorizations, chord steps, proof (:data:`PROOF`), status] (view)."""
         return self.work[self.work.size - _N_OUT : self.work.size - 1]
 
     @property
@@ -234,11 +257,11 @@ class StepPlan:
     @property
     def tol(self) -> float:
         """The residual every accepted T must reach."""
-        return float(self.fpar[-4])
+        return float(self.fpar[-5])
 
     def set_tol(self, value: float) -> None:
         """Change the acceptance residual (tests force a failed check with 0)."""
-        self.fpar[-4] = value
+        self.fpar[-5] = value
 
     @property
     def history(self) -> int:
@@ -249,10 +272,12 @@ class StepPlan:
         """Restart the warm start from ``T`` alone (after a full solve or a converged iterate)."""
         self.T[...] = T
         self.ipar[_I_HIST] = 1
+        self.ipar[_I_LU] = 0  # a restart: the next call factors its start's closed loop
 
     def forget(self) -> None:
         """Drop the warm start (the next call is a cold start)."""
         self.ipar[_I_HIST] = 0
+        self.ipar[_I_LU] = 0
 
 
 # -- the kernel --------------------------------------------------------------------------------
@@ -285,17 +310,6 @@ def _mtm(A, B, C):  # pragma: no cover - compiled
             a = A[k, i]
             for j in range(m):
                 C[i, j] += a * B[k, j]
-
-
-@numba.njit(cache=True, nogil=True)
-def _mirror_upper(X, sign):  # pragma: no cover - compiled
-    """X ← sign · X with the upper triangle copied to the lower (exactly symmetric)."""
-    n = X.shape[0]
-    for i in range(n):
-        for j in range(i, n):
-            v = sign * X[i, j]
-            X[i, j] = v
-            X[j, i] = v
 
 
 @numba.njit(cache=True, nogil=True)
@@ -345,89 +359,132 @@ def _closed_loop(A, E, T, TE, Acl):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True, nogil=True)
-def _start_schur(A, E, T, TE, Acl, S, Zc, Zt, wr, wi, lwork, iwork):  # pragma: no cover
-    """Closed loop of T and its real Schur form Acl = Z S Zᵀ (S, Zc hold Sᵀ, Zᵀ; Zt holds Z).
+def _sym(a, b, n):  # pragma: no cover - compiled
+    """Position of entry (a, b) = (b, a) of a symmetric n × n matrix in its packed upper part."""
+    if a > b:
+        a, b = b, a
+    return a * (2 * n - a + 1) // 2 + (b - a)
 
-    Returns (info, max Re λ).
+
+@numba.njit(cache=True, nogil=True)
+def _lyapunov_factor(K, LU, piv, Ji, w):  # pragma: no cover - compiled
+    """The inverse of X ↦ Kᵀ X + X K on symmetric X, transposed, into Ji; False if singular.
+
+    The operator acts on the packed upper triangle (p = n(n + 1)/2 unknowns, one equation per
+    upper entry): (Kᵀ X + X K)_ij = Σ_k K_ki X_kj + X_ik K_kj. Its transpose J is built in LU,
+    factored there (partial pivoting), and inverted into Ji = (J⁻¹)ᵀ... = (Jᵀ)⁻¹ᵀ: a Lyapunov
+    solve is then one p × p product (:func:`_lyapunov_solve`, ≈ 0.2 µs against ≈ 1.3 µs for the
+    two triangular solves), so the chord corrections, the Hurwitz certificate and later calls
+    near the same closed loop share one factorization. Singular exactly when two eigenvalues
+    of K sum to zero. w: scratch (p).
     """
-    n = A.shape[0]
-    _closed_loop(A, E, T, TE, Acl)
-    for i in range(n):  # S = Aclᵀ, so that LAPACK sees Acl
-        for j in range(n):
-            S[j, i] = Acl[i, j]
-    info, mx = _schur(S, Zc, wr, wi, lwork, iwork, True)
+    n = K.shape[0]
+    p = n * (n + 1) // 2
+    for r in range(p):
+        for c in range(p):
+            LU[r, c] = 0.0
+    r = 0
     for i in range(n):
-        for j in range(n):
-            Zt[i, j] = Zc[j, i]
-    return info, mx
-
-
-@numba.njit(cache=True, nogil=True)
-def _sylvester_schur(S, X, scale_out, iwork):  # pragma: no cover - compiled
-    """Solve Sᵀ Y + Y S = C in place (X holds C, then Yᵀ) by dtrsyl ('T', 'N', isgn = +1).
-
-    S is the buffer of the real Schur form dgees returned (LAPACK sees S); False on failure.
-    """
-    n = S.shape[0]
-    iwork[0] = n
-    iwork[1] = 1  # isgn
-    iwork[4] = 0
-    iwork[7] = 84  # 'T'
-    iwork[8] = 78  # 'N'
-    _dtrsyl(
-        iwork[7:].ctypes,
-        iwork[8:].ctypes,
-        iwork[1:].ctypes,
-        iwork[0:].ctypes,
-        iwork[0:].ctypes,
-        S.ctypes,
-        iwork[0:].ctypes,
-        S.ctypes,
-        iwork[0:].ctypes,
-        X.ctypes,
-        iwork[0:].ctypes,
-        scale_out.ctypes,
-        iwork[4:].ctypes,
-    )
-    return iwork[4] == 0 and scale_out[0] == 1.0
-
-
-@numba.njit(cache=True, nogil=True)
-def _from_schur(Zc, Zt, X, M1):  # pragma: no cover - compiled
-    """X ← Z Y Zᵀ (exactly symmetric) from LAPACK's solution Y, which X holds as Yᵀ."""
-    # X_true = Z Y Zᵀ = Zcᵀ Ycᵀ Zc = Zt (Ycᵀ Zc)
-    _mtm(X, Zc, M1)
-    _mm(Zt, M1, X)
-    _mirror_upper(X, 1.0)
-
-
-@numba.njit(cache=True, nogil=True)
-def _lyapunov(S, Zc, Zt, N, M1, X, scale_out, iwork):  # pragma: no cover - compiled
-    """Solve Aclᵀ X + X Acl = −N on the Schur form LAPACK returned (S, Zc hold Sᵀ, Zᵀ).
-
-    With Acl = Z S Zᵀ and Y = Zᵀ X Z: Sᵀ Y + Y S = −Zᵀ N Z. X is returned exactly symmetric.
-    """
-    # the right-hand side C = −Zᵀ N Z = −(Zc N) Zt, symmetrized
-    _mm(Zc, N, M1)
-    _mm(M1, Zt, X)
-    _mirror_upper(X, -1.0)
-    if not _sylvester_schur(S, X, scale_out, iwork):
-        return False
-    _from_schur(Zc, Zt, X, M1)
+        for j in range(i, n):
+            for k in range(n):
+                LU[_sym(k, j, n), r] += K[k, i]
+                LU[_sym(i, k, n), r] += K[k, j]
+            r += 1
+    for k in range(p):
+        big = abs(LU[k, k])
+        at = k
+        for i in range(k + 1, p):
+            if abs(LU[i, k]) > big:
+                big = abs(LU[i, k])
+                at = i
+        if not big > 0.0 or not math.isfinite(big):
+            return False
+        piv[k] = at
+        if at != k:
+            for j in range(p):
+                t = LU[k, j]
+                LU[k, j] = LU[at, j]
+                LU[at, j] = t
+        inv = 1.0 / LU[k, k]
+        for i in range(k + 1, p):
+            lik = LU[i, k] * inv
+            LU[i, k] = lik
+            if lik != 0.0:
+                for j in range(k + 1, p):
+                    LU[i, j] -= lik * LU[k, j]
+    # Ji = J⁻¹ by J Ji = I (the identity's rows swapped as the factorization's, then the two
+    # triangular solves with whole-row axpys); Ji[k, i] = M⁻¹[i, k] is what the solve reads
+    for i in range(p):
+        for j in range(p):
+            Ji[i, j] = 1.0 if i == j else 0.0
+    for k in range(p):
+        at = piv[k]
+        if at != k:
+            for j in range(p):
+                t = Ji[k, j]
+                Ji[k, j] = Ji[at, j]
+                Ji[at, j] = t
+    for k in range(p):
+        for j in range(p):
+            w[j] = Ji[k, j]
+        for i in range(k + 1, p):
+            lik = LU[i, k]
+            if lik != 0.0:
+                for j in range(p):
+                    Ji[i, j] -= lik * w[j]
+    for k in range(p - 1, -1, -1):
+        d = 1.0 / LU[k, k]
+        for j in range(p):
+            Ji[k, j] *= d
+            w[j] = Ji[k, j]
+        for i in range(k):
+            uik = LU[i, k]
+            if uik != 0.0:
+                for j in range(p):
+                    Ji[i, j] -= uik * w[j]
+    for i in range(p):
+        for j in range(p):
+            if not math.isfinite(Ji[i, j]):
+                return False
     return True
 
 
 @numba.njit(cache=True, nogil=True)
-def _residual(A, E, T, V, TE, TA, Rm, norm_V):  # pragma: no cover - compiled
-    """Rm = Aᵀ T + T A − T E T + V (exactly symmetric) and TE = T E; returns the relative residual.
+def _lyapunov_solve(Ji, C, X, b, d):  # pragma: no cover - compiled
+    """X (exactly symmetric) with Kᵀ X + X K = −C, C symmetric, from K's inverse Ji; b, d: (p)."""
+    n = C.shape[0]
+    p = n * (n + 1) // 2
+    r = 0
+    for i in range(n):
+        for j in range(i, n):
+            b[r] = -C[i, j]
+            r += 1
+    for i in range(p):
+        d[i] = 0.0
+    for k in range(p):  # d = J⁻¹ b as a sum of rows of Ji (axpy: vectorized)
+        bk = b[k]
+        for i in range(p):
+            d[i] += bk * Ji[k, i]
+    r = 0
+    for i in range(n):
+        for j in range(i, n):
+            X[i, j] = d[r]
+            X[j, i] = d[r]
+            r += 1
 
+
+@numba.njit(cache=True, nogil=True)
+def _residual(A, Bh, T, V, TA, TB, Rm, norm_V):  # pragma: no cover - compiled
+    """Rm = Aᵀ T + T A − T E T + V (exactly symmetric); returns the relative residual.
+
+    E = Bh Bhᵀ (Bh: n × r, r the active inputs), so T E T = (T Bh)(T Bh)ᵀ costs n²r/2, not 2n³.
     The relative residual is ‖Rm‖_F / (‖V‖_F + 2‖T A‖_F + ‖T E T‖_F), the formula of
-    :func:`~ftcsim.controllers.riccati.relative_residual` (T E T taken from its upper triangle).
+    :func:`~ftcsim.controllers.riccati.relative_residual`.
     """
     n = A.shape[0]
-    _mm(T, E, TE)
+    r = Bh.shape[1]
     _mm(T, A, TA)
-    _mm(TE, T, Rm)  # T E T first; each upper entry is read before it is overwritten below
+    _mm(T, Bh, TB)
     r2 = 0.0
     ta2 = 0.0
     tet2 = 0.0
@@ -435,12 +492,14 @@ def _residual(A, E, T, V, TE, TA, Rm, norm_V):  # pragma: no cover - compiled
         for j in range(n):
             ta2 += TA[i, j] * TA[i, j]
         for j in range(i, n):
-            tet = Rm[i, j]
-            r = TA[j, i] + TA[i, j] - tet + V[i, j]
-            Rm[i, j] = r
-            Rm[j, i] = r
+            tet = 0.0
+            for k in range(r):
+                tet += TB[i, k] * TB[j, k]
+            v = TA[j, i] + TA[i, j] - tet + V[i, j]
+            Rm[i, j] = v
+            Rm[j, i] = v
             w = 1.0 if i == j else 2.0
-            r2 += w * r * r
+            r2 += w * v * v
             tet2 += w * tet * tet
     den = norm_V + 2.0 * math.sqrt(ta2) + math.sqrt(tet2)
     res = math.sqrt(r2)
@@ -521,29 +580,56 @@ def _certifies(Y, A, E, T, Acl, Q, L):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True, nogil=True)
-def _prove_hurwitz(
-    A, E, T, TE, Acl, S, Zc, Zt, M1, Y, Q, X, wr, wi, lwork, iwork, scale
-):  # pragma: no cover - compiled
-    """Prove A − E T Hurwitz: a Lyapunov certificate, else eigenvalues; the :data:`PROOF` (0: not).
+def _certificate(Ji, Y, X, b, d):  # pragma: no cover - compiled
+    """Y with Kᵀ Y + Y K = −I on the factors at hand (K their closed loop); True if Y > 0.
 
-    The certificate is Y = Z Ŷ Zᵀ with Sᵀ Ŷ + Ŷ S = −I on the Schur form at hand (S, Zc: of a
-    nearby closed loop, so Aclᵀ Y + Y Acl ≈ −I there); it must be verified positive definite and
-    then prove the accepted T's closed loop (:func:`_certifies`). Forms TE and Acl of T.
+    Y > 0 proves that K is Hurwitz (Lyapunov), and Y then proves every nearby closed loop it
+    certifies (:func:`_certifies`), whatever the factors' age. X: scratch for the Cholesky factor.
     """
-    n = A.shape[0]
-    _closed_loop(A, E, T, TE, Acl)
+    n = Y.shape[0]
     for i in range(n):
         for j in range(n):
-            Y[i, j] = -1.0 if i == j else 0.0
-    if _sylvester_schur(S, Y, scale, iwork):
-        _from_schur(Zc, Zt, Y, M1)
-        if _verified_pd(Y, X, 0.0) and _certifies(Y, A, E, T, Acl, Q, X):
-            return 1
+            X[i, j] = 1.0 if i == j else 0.0
+    _lyapunov_solve(Ji, X, Y, b, d)
+    return _verified_pd(Y, X, 0.0)
+
+
+@numba.njit(cache=True, nogil=True)
+def _certificate_update(K, Ji, Y, Yn, Rq, X, b, d):  # pragma: no cover - compiled
+    """Move the certificate Y towards K's: one chord step on the factors at hand; True if Y > 0.
+
+    Y ← Y + D with K_fᵀ D + D K_f = −(Kᵀ Y + Y K + I), K_f the factors' closed loop: the error
+    of Kᵀ Y + Y K ≈ −I falls by the chord's rate. The new Y is kept (it must be verified > 0,
+    else the old one stays). Yn, Rq, X: scratch.
+    """
+    n = Y.shape[0]
+    _mtm(K, Y, Rq)  # Kᵀ Y; then Rq ← Kᵀ Y + Y K + I, symmetric
     for i in range(n):
+        for j in range(i, n):
+            v = Rq[i, j] + Rq[j, i] + (1.0 if i == j else 0.0)
+            Rq[i, j] = v
+            Rq[j, i] = v
+    _lyapunov_solve(Ji, Rq, Yn, b, d)
+    for i in range(n):
+        for j in range(n):
+            Yn[i, j] += Y[i, j]
+    if not _verified_pd(Yn, X, 0.0):
+        return False
+    for i in range(n):
+        for j in range(n):
+            Y[i, j] = Yn[i, j]
+    return True
+
+
+@numba.njit(cache=True, nogil=True)
+def _eigenvalue_proof(Acl, S, Zc, wr, wi, lwork, iwork):  # pragma: no cover - compiled
+    """Whether the eigenvalues of Acl's real Schur form (a ``dgees``) all have Re λ < 0."""
+    n = Acl.shape[0]
+    for i in range(n):  # S = Aclᵀ, so that LAPACK sees Acl
         for j in range(n):
             S[j, i] = Acl[i, j]
     info, mx = _schur(S, Zc, wr, wi, lwork, iwork, False)
-    return 2 if info == 0 and mx < 0.0 else 0
+    return info == 0 and mx < 0.0
 
 
 @numba.njit(cache=True, nogil=True)
@@ -551,8 +637,9 @@ def fpre_step(x, z, fpar, ipar, work, iwork, powers, index):  # pragma: no cover
     """One FPRE control step (module docstring); returns the status (0: accepted).
 
     On status 0 the outputs in ``work`` hold u, G, the accepted T (newest history slot),
-    the residual, the Newton and refinement steps and the proof. On any other status the history
-    is left as it was and the caller must solve by its reference path.
+    the residual, the factorizations and chord steps and the proof. On any other status the
+    history is left as it was, the factors are dropped, and the caller must solve by its
+    reference path.
     """
     n = ipar[_I_N]
     ma = ipar[_I_MA]
@@ -563,6 +650,7 @@ def fpre_step(x, z, fpar, ipar, work, iwork, powers, index):  # pragma: no cover
     max_steps = ipar[_I_STEPS]
     max_refine = ipar[_I_REFINE]
     nn = n * n
+    p = n * (n + 1) // 2
     # unpack fpar
     o = nn  # A_const, read flat below
     E = fpar[o : o + nn].reshape(n, n)
@@ -581,10 +669,13 @@ def fpre_step(x, z, fpar, ipar, work, iwork, powers, index):  # pragma: no cover
     o += n
     coef = fpar[o : o + K]
     o += K
+    Bh = fpar[o : o + n * ma].reshape(n, ma)
+    o += n * ma
     tol = fpar[o]
     goal = fpar[o + 1]
     renew = fpar[o + 2]
-    norm_V = fpar[o + 3]
+    rate = fpar[o + 3]
+    norm_V = fpar[o + 4]
     # unpack work
     A = work[_W_A * nn : (_W_A + 1) * nn].reshape(n, n)
     TE = work[_W_TE * nn : (_W_TE + 1) * nn].reshape(n, n)
@@ -602,7 +693,7 @@ def fpre_step(x, z, fpar, ipar, work, iwork, powers, index):  # pragma: no cover
     Tb = work[_W_TB * nn : (_W_TB + 1) * nn].reshape(n, n)
     Y = work[_W_Y * nn : (_W_Y + 1) * nn].reshape(n, n)
     Q = work[_W_Q * nn : (_W_Q + 1) * nn].reshape(n, n)
-    Zt = work[_W_ZT * nn : (_W_ZT + 1) * nn].reshape(n, n)
+    TB = work[_W_TB2 * nn : _W_TB2 * nn + n * ma].reshape(n, ma)
     o = _W_MATS * nn
     G = work[o : o + ma * n].reshape(ma, n)
     o += ma * n
@@ -613,11 +704,19 @@ def fpre_step(x, z, fpar, ipar, work, iwork, powers, index):  # pragma: no cover
     o += 2 * n
     lwork = work[o : o + 16 * n]
     o += 16 * n
+    LU = work[o : o + p * p].reshape(p, p)
+    o += p * p
+    Ji = work[o : o + p * p].reshape(p, p)
+    o += p * p
+    b = work[o : o + p]
+    d = work[o + p : o + 2 * p]
+    w = work[o + 2 * p : o + 3 * p]
+    o += 3 * p
     g = work[o : o + n]
     o += n
     u = work[o : o + m]
     out = work[o + m : o + m + _N_OUT]
-    scale = out[_OUT_SCALE : _OUT_SCALE + 1]  # dtrsyl's scale
+    piv = iwork[_IW_LEN + 2 * n : _IW_LEN + 2 * n + p]
     out[_OUT_STEPS] = 0.0
     out[_OUT_REFINE] = 0.0
     out[_OUT_PROOF] = 0.0
@@ -626,10 +725,10 @@ def fpre_step(x, z, fpar, ipar, work, iwork, powers, index):  # pragma: no cover
     # 1. A(x) in place from the monomial table
     for j in range(n):
         xi = (x[j] - center[j]) * inv_scale[j]
-        p = 1.0
-        for d in range(deg + 1):
-            pw[j, d] = p
-            p *= xi
+        q = 1.0
+        for e in range(deg + 1):
+            pw[j, e] = q
+            q *= xi
     Af = work[_W_A * nn : (_W_A + 1) * nn]  # flat views: ravel() would copy in numba
     for i in range(nn):
         Af[i] = fpar[i]
@@ -641,95 +740,114 @@ def fpre_step(x, z, fpar, ipar, work, iwork, powers, index):  # pragma: no cover
                 v *= pw[j, e]
         Af[index[k]] += v
 
-    # 2. the start: extrapolated, else the last accepted T; its closed loop's Schur form
+    # 2. the start: of the last accepted T and its extrapolation (3 T₋₁ − 3 T₋₂ + T₋₃, or linear
+    # with two), the one of smaller residual at this A(x) (in smooth flight the extrapolation, by
+    # orders of magnitude; when noise or turbulence roughens x it is the worse). Without factors
+    # of a recent closed loop, the start's closed loop is factored and must be proved Hurwitz by
+    # its certificate (the Kleinman step's condition), else the other start is tried; with them,
+    # the accepted T's proof below decides.
     h = ipar[_I_HIST]
     if h == 0:
+        ipar[_I_LU] = 0
         out[_OUT_STATUS] = 1.0
         return 1
     n_starts = 1 if (h == 1 or ipar[_I_EXTRAP] == 0) else 2
-    found = False
+    res_last = _residual(A, Bh, H0, V, TA, TB, Rm, norm_V)
+    res = res_last
+    use_last = True
+    if n_starts == 2:
+        for i in range(n):
+            for j in range(n):
+                if h == 2:
+                    T[i, j] = 2.0 * H0[i, j] - H1[i, j]
+                else:
+                    T[i, j] = 3.0 * (H0[i, j] - H1[i, j]) + H2[i, j]
+        res = _residual(A, Bh, T, V, TA, TB, Rm, norm_V)
+        use_last = not res < res_last
+    factors = 0  # factorizations this call
     for s_i in range(n_starts):
-        if n_starts == 2 and s_i == 0:
+        if use_last:
+            for i in range(n):
+                for j in range(n):
+                    T[i, j] = H0[i, j]
+            if n_starts == 2 or s_i > 0:
+                res = _residual(A, Bh, T, V, TA, TB, Rm, norm_V)
+        elif s_i > 0:  # the extrapolation, after the last T's closed loop failed
             for i in range(n):
                 for j in range(n):
                     if h == 2:
                         T[i, j] = 2.0 * H0[i, j] - H1[i, j]
                     else:
                         T[i, j] = 3.0 * (H0[i, j] - H1[i, j]) + H2[i, j]
-        else:
-            for i in range(n):
-                for j in range(n):
-                    T[i, j] = H0[i, j]
-        info, mx = _start_schur(A, E, T, TE, Acl, S, Zc, Zt, wr, wi, lwork, iwork)
-        if info != 0:
+            res = _residual(A, Bh, T, V, TA, TB, Rm, norm_V)
+        if ipar[_I_LU] != 0:
+            break
+        _closed_loop(A, E, T, TE, Acl)
+        if not _lyapunov_factor(Acl, LU, piv, Ji, w):
             out[_OUT_STATUS] = 3.0
             return 3
-        if mx < 0.0:
-            found = True
+        factors = 1
+        if _certificate(Ji, Y, X, b, d):
+            ipar[_I_LU] = 2
             break
-    if not found:
+        use_last = not use_last
+    if ipar[_I_LU] == 0:
         out[_OUT_STATUS] = 2.0
         return 2
 
-    # 3. Kleinman–Newton (eq (6)) with refinement. The first step is the Kleinman step
-    # T ← Lyap(A − E T₀, V + T₀ E T₀) on the start's Schur form (its right-hand side from the TE
-    # at hand). While T's residual is above ``goal`` and falls by half or more, a correction
-    # T ← T + D, Acl_sᵀ D + D Acl_s = −R(T), on the same Schur form refines it (a chord step: one
-    # dtrsyl, no dgees). When the refinement stalls above goal and a Newton step is left, the best
-    # T's closed loop gets its own Schur form and the corrections go on from it (the first is a
-    # Kleinman step in correction form). The T of least residual is kept.
-    _mm(TE, T, Rm)
-    for i in range(n):
-        for j in range(i, n):
-            v = Rm[i, j] + V[i, j]
-            Rm[i, j] = v
-            Rm[j, i] = v
+    # 3. Newton's corrections T ← T + D, (A − E T_f)ᵀ D + D (A − E T_f) = −R(T), T_f the
+    # closed loop the factors hold: a Kleinman step (eq (6) in correction form) when T_f = T,
+    # a chord step otherwise (linearly convergent, at a rate of order ‖E (T − T_f)‖ / sep).
+    # While the residual is above ``goal`` and falls by ``rate`` or more per step, the chord
+    # goes on (at most ``max_refine`` steps on one factorization); when it falls slower, the
+    # best T's closed loop is factored afresh (at most ``max_steps`` per call) unless that T is
+    # already within ``renew``. The T of least residual is kept.
+    best_res = res
     for i in range(n):
         for j in range(n):
-            T[i, j] = 0.0
-    res = np.inf
-    best_res = np.inf
-    steps = 1
-    chords = 0  # refinement steps on the present Schur form
+            Tb[i, j] = T[i, j]
+    chords = 0  # chord steps on the present factors
     refined = 0
-    fresh = True  # the Schur form belongs to the current T's closed loop
-    while True:
-        if not _lyapunov(S, Zc, Zt, Rm, M1, X, scale, iwork):
-            break
+    fresh = factors == 1  # the factors belong to the current T's closed loop
+    while res > goal:
+        if not fresh:
+            if chords >= max_refine:
+                if factors >= max_steps or best_res <= renew:
+                    break
+                for i in range(n):
+                    for j in range(n):
+                        T[i, j] = Tb[i, j]
+                _closed_loop(A, E, T, TE, Acl)
+                if not _lyapunov_factor(Acl, LU, piv, Ji, w):
+                    ipar[_I_LU] = 0
+                    out[_OUT_STATUS] = 3.0
+                    return 3
+                ipar[_I_LU] = 1
+                factors += 1
+                chords = 0
+                res = _residual(A, Bh, T, V, TA, TB, Rm, norm_V)
+                fresh = True
+                continue
+            chords += 1
+            refined += 1
+        fresh = False
+        _lyapunov_solve(Ji, Rm, X, b, d)
         for i in range(n):
             for j in range(n):
                 T[i, j] += X[i, j]
         prev = res
-        res = _residual(A, E, T, V, TE, TA, Rm, norm_V)
-        if not fresh:
-            chords += 1
-            refined += 1
-        fresh = False
+        res = _residual(A, Bh, T, V, TA, TB, Rm, norm_V)
         if res < best_res:
             best_res = res
             for i in range(n):
                 for j in range(n):
                     Tb[i, j] = T[i, j]
-        if res <= goal:
-            break
-        if res <= 0.5 * prev and chords < max_refine:
-            continue
-        if steps >= max_steps or best_res <= renew:
-            break
-        # the refinement stalled above goal: a Newton step from the best T, on its own Schur form
-        for i in range(n):
-            for j in range(n):
-                T[i, j] = Tb[i, j]
-        info, mx = _start_schur(A, E, T, TE, Acl, S, Zc, Zt, wr, wi, lwork, iwork)
-        if info != 0 or not mx < 0.0:
-            break
-        res = _residual(A, E, T, V, TE, TA, Rm, norm_V)
-        steps += 1
-        chords = 0
-        fresh = True
-    out[_OUT_STEPS] = steps
+        if not res <= rate * prev:  # slower than the rate (or diverging): stop this chord
+            chords = max_refine
+    out[_OUT_STEPS] = factors
     out[_OUT_REFINE] = refined
     if not best_res <= tol:
+        ipar[_I_LU] = 0
         out[_OUT_STATUS] = 5.0
         out[_OUT_RES] = best_res
         return 5
@@ -738,9 +856,36 @@ def fpre_step(x, z, fpar, ipar, work, iwork, powers, index):  # pragma: no cover
             T[i, j] = Tb[i, j]
     res = best_res
 
-    # 4. the proof: A − E T Hurwitz (also forms TE and Acl of the accepted T)
-    proof = _prove_hurwitz(A, E, T, TE, Acl, S, Zc, Zt, M1, Y, Q, X, wr, wi, lwork, iwork, scale)
+    # 4. the proof that A − E T is Hurwitz: the certificate of the factors at hand, else of the
+    # accepted T's own closed loop (factored afresh, kept for the next calls), else eigenvalues
+    _closed_loop(A, E, T, TE, Acl)
+    proof = 0
+    if ipar[_I_LU] == 1:
+        ipar[_I_LU] = 2 if _certificate(Ji, Y, X, b, d) else 3
+    if ipar[_I_LU] == 2:
+        # a certificate of an older closed loop, moved towards this one by chord steps while
+        # it does not reach (Y is ill-conditioned where the slow modes are: cond ≈ 1e6 here)
+        for _ in range(_Y_UPDATES + 1):
+            if _certifies(Y, A, E, T, Acl, Q, X):
+                proof = 1
+                break
+            if not _certificate_update(Acl, Ji, Y, M1, Q, X, b, d):
+                ipar[_I_LU] = 3
+                break
+    if proof == 0 and factors < max_steps + 1:
+        if not _lyapunov_factor(Acl, LU, piv, Ji, w):
+            ipar[_I_LU] = 0
+            out[_OUT_STATUS] = 4.0
+            return 4
+        factors += 1
+        out[_OUT_STEPS] = factors
+        ipar[_I_LU] = 2 if _certificate(Ji, Y, X, b, d) else 3
+        if ipar[_I_LU] == 2 and _certifies(Y, A, E, T, Acl, Q, X):
+            proof = 1
+    if proof == 0 and _eigenvalue_proof(Acl, S, Zc, wr, wi, lwork, iwork):
+        proof = 2
     if proof == 0:
+        ipar[_I_LU] = 0
         out[_OUT_STATUS] = 4.0
         return 4
     out[_OUT_PROOF] = proof
@@ -769,6 +914,7 @@ def fpre_step(x, z, fpar, ipar, work, iwork, powers, index):  # pragma: no cover
         iwork[4:].ctypes,
     )
     if iwork[4] != 0:
+        ipar[_I_LU] = 0
         out[_OUT_STATUS] = 6.0
         return 6
 
@@ -837,16 +983,18 @@ class CompiledFPRELaw(FPRELaw):
     tol : float
         Relative residual every accepted T must reach (1e-10, as the newton backend).
     goal : float
-        A T above this residual is refined by further corrections on the Schur form at hand
-        while its residual halves (at most ``max_refine`` per Schur form): T and u then agree
-        with the exact solution to ≈ 1e-11 (module docstring) rather than to cond × tol.
+        A T above this residual is corrected further (chord steps on the factors at hand) while
+        its residual falls by ``rate`` per step: T and u then agree with the exact solution to
+        ≈ 1e-11 (module docstring) rather than to cond × tol.
     renew : float
-        A refinement that stalls above this residual gets a fresh Schur form (a Newton step)
-        while ``max_steps`` allows.
+        A correction that falls slower than ``rate`` above this residual gets the best T's closed
+        loop factored afresh (a Newton step) while ``max_steps`` allows.
+    rate : float
+        The least fall of the residual per chord step that keeps the present factors.
     max_steps : int
-        Newton steps (fresh Schur forms) allowed per call.
+        Factorizations (Newton steps) allowed per call for the iteration.
     max_refine : int
-        Refinement steps allowed per Schur form.
+        Chord steps allowed per factorization and call.
 
     Attributes
     ----------
@@ -867,8 +1015,9 @@ class CompiledFPRELaw(FPRELaw):
         tol: float = 1e-10,
         goal: float = 1e-14,
         renew: float = 1e-13,
+        rate: float = 0.5,
         max_steps: int = 2,
-        max_refine: int = 3,
+        max_refine: int = 6,
     ) -> None:
         super().__init__(model, Q_out, R, ScipyCARE(), effectiveness, f, x_probe)
         n = self.C.shape[1]
@@ -896,6 +1045,7 @@ class CompiledFPRELaw(FPRELaw):
             tol=tol,
             goal=goal,
             renew=renew,
+            rate=rate,
             max_steps=max_steps,
             max_refine=max_refine,
         )
