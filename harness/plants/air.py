@@ -55,6 +55,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 import scipy.linalg
 
@@ -363,6 +364,12 @@ class DrydenTurbulence:
         self._G = principal_sqrt(Qd)
         self._rng = rng
         self._x = np.zeros(8)
+        # the filter is driven by the noise alone (not by the flight), so its outputs are made
+        # _BLOCK steps at a time: the same draws as one per step, a compiled recursion instead of
+        # four numpy calls a step (≈ 5 µs of a 120 Hz step's Python)
+        self._Y = np.zeros((_BLOCK, 6))
+        self._next = _BLOCK
+        self._last = np.zeros(6)
 
     def stationary_covariance(self) -> np.ndarray:
         """Covariance (6, 6) of [u_g, v_g, w_g, p_g, q_g, r_g] in steady state (the model's)."""
@@ -371,13 +378,45 @@ class DrydenTurbulence:
 
     def step(self) -> np.ndarray:
         """Advance one step; return [u_g, v_g, w_g (ft/s), p_g, q_g, r_g (rad/s)] (wind frame)."""
-        self._x = self._Phi @ self._x + self._G @ self._rng.standard_normal(8)
-        return self.C @ self._x
+        if self._next == _BLOCK:
+            noise = self._rng.standard_normal((_BLOCK, 8))  # the draws of _BLOCK steps, in order
+            self._Y = np.empty((_BLOCK, 6))  # a new block: the samples handed out stay valid
+            _dryden_block(self._Phi, self._G, self.C, self._x, noise, self._Y)
+            self._next = 0
+        self._last = self._Y[self._next]
+        self._next += 1
+        return self._last
 
     @property
     def output(self) -> np.ndarray:
         """The current [u_g, v_g, w_g, p_g, q_g, r_g]."""
-        return self.C @ self._x
+        return self._last.copy()
+
+
+#: Steps of the Dryden filter made at a time (4.3 s at 120 Hz).
+_BLOCK = 512
+
+
+@numba.njit(cache=True, nogil=True)
+def _dryden_block(Phi, G, C, x, noise, Y):  # pragma: no cover - compiled
+    """For each row w_k of ``noise`` in order: x ← Φ x + G w_k (in place), Y[k] = C x."""
+    n = x.size
+    xn = np.empty(n)
+    for k in range(noise.shape[0]):
+        for i in range(n):
+            s = 0.0
+            for j in range(n):
+                s += Phi[i, j] * x[j]
+            for j in range(n):
+                s += G[i, j] * noise[k, j]
+            xn[i] = s
+        for i in range(n):
+            x[i] = xn[i]
+        for i in range(Y.shape[1]):
+            s = 0.0
+            for j in range(n):
+                s += C[i, j] * x[j]
+            Y[k, i] = s
 
 
 class TurbulenceField:
@@ -421,8 +460,10 @@ class TurbulenceField:
         """
         y = self.generator.step()
         self.path_sample = y
-        R = path_to_ned(track_rad)
-        return R @ y[:3], Tl2b @ (R @ y[3:])
+        c, s = math.cos(track_rad), math.sin(track_rad)  # path_to_ned(track_rad), written out
+        u, v, w, p, q, r = y.tolist()
+        pqr_ned = np.array([c * p - s * q, s * p + c * q, r])
+        return np.array([c * u - s * v, s * u + c * v, w]), Tl2b @ pqr_ned
 
 
 def gust_input_matrix(derivatives: dict[str, float]) -> np.ndarray:
