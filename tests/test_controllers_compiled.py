@@ -466,3 +466,153 @@ def test_lyapunov_certificate_proves_only_hurwitz_closed_loops(seed):
     # the Lyapunov solution of an unstable closed loop is indefinite: no certificate
     unstable = base + 2 * margin * np.eye(n)
     assert not proves(lyap_certificate(unstable), unstable)
+
+
+# -- the kept Lyapunov factors, the chord steps and the start --------------------------------------
+
+
+def test_the_lyapunov_operator_inverse_solves_and_refuses_a_singular_operator():
+    from ftcsim.controllers.compiled import _lyapunov_factor, _lyapunov_solve
+
+    n, p = 8, 36
+    rng = np.random.default_rng(3)
+    scale = np.array([30.0, 3.0, 3.0, 0.1, 0.1, 0.1, 0.3, 0.3])
+    K = np.diag(scale) @ (rng.normal(size=(n, n)) - 3.0 * np.eye(n)) @ np.diag(1.0 / scale)
+    LU, Ji, piv, w, b, d = (
+        np.zeros((p, p)),
+        np.zeros((p, p)),
+        np.zeros(p, np.int32),
+        *(np.zeros(p) for _ in range(3)),
+    )
+    assert _lyapunov_factor(K, LU, piv, Ji, w)
+    C = rng.normal(size=(n, n))
+    C = C + C.T
+    X = np.zeros((n, n))
+    _lyapunov_solve(Ji, C, X, b, d)
+    ref = scipy.linalg.solve_continuous_lyapunov(K.T, -C)
+    assert np.array_equal(X, X.T)
+    # backward stable: a residual at rounding level relative to ‖K‖ ‖X‖ (2e-17; scipy's 6e-17),
+    # the forward error what this badly scaled K's conditioning leaves (3e-12 from scipy's)
+    res = np.linalg.norm(K.T @ X + X @ K + C) / (2.0 * np.linalg.norm(K) * np.linalg.norm(X))
+    assert res <= 1e-15
+    assert np.linalg.norm(X - ref) <= 1e-10 * np.linalg.norm(ref)
+    # eigenvalues ±1 sum to zero: Kᵀ X + X K has a null space, and the factorization says so
+    assert not _lyapunov_factor(
+        np.diag([1.0, -1.0, -2.0, -3.0, -4.0, -5.0, -6.0, -7.0]), LU, piv, Ji, w
+    )
+
+
+def _flown(law: CompiledFPRELaw, xs, z) -> dict:
+    """Per-call counters of the kernel over a state sequence (after its cold start)."""
+    law.control(xs[0], z)
+    out = {"factorizations": 0, "chords": 0, "extrapolated": 0, "calls": 0}
+    for x in xs[1:]:
+        law.control(x, z)
+        assert law.last_solution.method == "compiled"
+        _, f, k, _, _ = law.plan.outputs
+        out["factorizations"] += int(f)
+        out["chords"] += int(k)
+        out["extrapolated"] += law.plan.extrapolated_start
+        out["calls"] += 1
+    return out
+
+
+def _closed_loop_states(steps: int, noise: float) -> tuple[list, np.ndarray]:
+    """A smooth 100 Hz closed-loop path on the SDC model, with measurement-like noise added."""
+    model = AC.sdc_model("consistent")
+    law = FPRELaw(model, np.diag([1e-4, 10.0, 10.0, 100.0]), np.eye(3), "scipy")
+    B, d = np.asarray(model.B(AC.trim_state)), np.asarray(model.d)
+    x = AC.trim_state + np.array([5.0, 5.0, 5.0, 0.02, 0.01, 0.01, 0.0, 0.05])
+    z = np.array([AC.U0_fps, 0.0, 0.0, 0.0])
+    rng = np.random.default_rng(11)
+    sigma = noise * np.array([0.5, 0.8, 0.8, 1e-3, 1e-3, 1e-3, 1e-3, 1e-3])
+    xs = []
+    for _ in range(steps):
+        xs.append(x + sigma * rng.standard_normal(8))
+        u = law.control(x, z)
+        x = x + 0.01 * (model.A(x) @ x + B @ u + d)  # Euler is enough for a path
+    return xs, z
+
+
+@pytest.mark.parametrize("noise", [0.0, 1.0], ids=["smooth", "noisy"])
+def test_chord_steps_on_kept_factors_answer_as_scipy_and_refactor_seldom(noise):
+    # The factors of one closed loop serve the calls after it: Newton's corrections become chord
+    # steps, and the certificate Y of that closed loop is moved towards each new one. Measured
+    # on these 119 calls: smooth 0.008 factorizations and 4.6 chord steps per call, the
+    # extrapolated start taken at 99 % of them; noisy (about the sensors' σ of docs/fdi.md)
+    # 0.025 and 5.7, the last T taken at 97 % (x is rough, so the extrapolation is the worse).
+    # Without the kept factors (or the certificate's updates) a call factors once or more.
+    xs, z = _closed_loop_states(120, noise)
+    model = AC.sdc_model("consistent")
+    Q_out, R = np.diag([1e-4, 10.0, 10.0, 100.0]), np.eye(3)
+    law = CompiledFPRELaw(model, Q_out, R, x_probe=AC.trim_state)
+    ref = FPRELaw(model, Q_out, R, "scipy")
+    counts = _flown(law, xs, z)
+    calls = counts["calls"]
+    assert counts["factorizations"] <= 0.15 * calls, counts  # one per call without the kept factors
+    assert counts["chords"] <= 8 * calls, counts
+    if noise == 0.0:
+        assert counts["extrapolated"] >= calls - 3, counts
+    else:
+        assert counts["extrapolated"] <= 0.3 * calls, counts
+    # and the answers: the same path again, each call against scipy
+    law = CompiledFPRELaw(model, Q_out, R, x_probe=AC.trim_state)
+    law.control(xs[0], z)
+    for x in xs[1::7]:
+        u = law.control(x, z)
+        assert_law_matches_reference(law, ref, x, z, u)
+
+
+def test_the_kernel_residual_is_the_reference_formula():
+    # T E T from E's rank-r factor (E = Bh Bhᵀ), on matrices where each of the denominator's
+    # terms (‖V‖, 2‖T A‖, ‖T E T‖) dominates in turn
+    from ftcsim.controllers.compiled import _input_factor, _residual
+    from ftcsim.controllers.riccati import relative_residual
+
+    rng = np.random.default_rng(8)
+    n, r = 8, 3
+    for weights in [(1e3, 1.0, 1.0), (1.0, 1e3, 1.0), (1.0, 1.0, 1e3)]:
+        B = rng.normal(size=(n, r)) * np.sqrt(weights[2])
+        E = B @ B.T
+        A = rng.normal(size=(n, n)) * weights[1]
+        V = rng.normal(size=(n, n))
+        V = weights[0] * (V @ V.T)
+        T = rng.normal(size=(n, n))
+        T = T + T.T
+        Bh = _input_factor(E, r)
+        Rm, TA, TB = np.zeros((n, n)), np.zeros((n, n)), np.zeros((n, r))
+        got = _residual(A, Bh, T, V, TA, TB, Rm, float(np.linalg.norm(V)))
+        assert got == pytest.approx(relative_residual(A, E, V, T), rel=1e-12)
+        np.testing.assert_allclose(
+            Rm, A.T @ T + T @ A - T @ E @ T + V, rtol=0, atol=1e-12 * np.abs(Rm).max()
+        )
+
+
+def test_an_accepted_answer_must_stabilize_even_from_a_kept_certificate():
+    # The double integrator's antistabilizing CARE solution has a zero residual: the iteration
+    # accepts it at once, and only the Hurwitz proof can refuse it. The kept certificate (of the
+    # stabilizing closed loop) cannot prove it, nor its updates, nor a fresh factorization's; the
+    # eigenvalues are unstable: status 4, and scipy's stabilizing answer is flown.
+    from ftcsim.controllers.compiled import _I_HIST
+
+    model = LTIModel(np.array([[0.0, 1.0], [0.0, 0.0]]), np.array([[0.0], [1.0]]), np.eye(2))
+    Q_out, R = np.eye(2), np.eye(1)
+    law = CompiledFPRELaw(model, Q_out, R, x_probe=np.zeros(2))
+    z = np.zeros(2)
+    x = np.array([0.3, -0.1])
+    law.control(x, z)
+    law.control(x, z)
+    assert law.last_solution.method == "compiled" and law.plan.outputs[3] == 1
+    E = np.array([[0.0, 0.0], [0.0, 1.0]])
+    H = np.block([[model.A(x), -E], [-np.eye(2), -model.A(x).T]])
+    lam, vec = np.linalg.eig(H)
+    U = vec[:, lam.real > 0]  # the antistabilizing invariant subspace (a conjugate pair)
+    T_anti = np.real(U[2:] @ np.linalg.inv(U[:2]))
+    T_anti = 0.5 * (T_anti + T_anti.T)
+    assert np.linalg.eigvals(model.A(x) - E @ T_anti).real.min() > 0.0
+    law.plan.T[...] = T_anti  # the history alone: the kept factors and certificate stay
+    law.plan.ipar[_I_HIST] = 1  # one accepted T held
+    u = law.control(x, z)
+    assert law.fallbacks == [STATUS[4]] and law.last_solution.method == "scipy"
+    ref = FPRELaw(model, Q_out, R, "scipy")
+    np.testing.assert_allclose(u, ref.control(x, z), rtol=0, atol=1e-12)
