@@ -24,6 +24,12 @@ campaign:
   how much of what the machine allows the campaign obtains;
 - ``cpu_dask_over_local = cpu_dask_2_s / cpu_local_2_s``: Dask's own overhead on that task.
 
+With ``--thousand N`` (default 40; 0 skips it) the two-process pool flies N 60 s JSBSim runs of
+the hard case (the base scenario in light turbulence, engine 1 out and the rudder lost at 10 s,
+NPA, η drawn): ``jsbsim_hard_60s_s_per_1000_runs_2_workers`` is what 1,000 of them cost a user on
+two cores (issue 23: ≤ 240 s), from the wall time (warm workers, records written, as
+``ftcsim campaign`` does).
+
 With ``--plant-runs N`` (default 6; 0 skips it) the one-process pool also flies two campaigns of
 N 60 s runs of the shipped base scenario (NPA, η drawn), one on the exact nonlinear plant and one
 on JSBSim: ``runs_per_core_s_nonlinear_60s`` and ``runs_per_core_s_jsbsim_60s`` are their runs per
@@ -85,11 +91,17 @@ def _campaign(folder: Path, samples: int) -> Path:
     return path
 
 
-def _plant_campaign(folder: Path, plant: str, runs: int) -> Path:
-    """``runs`` 60 s runs of the shipped base scenario (NPA) on ``plant``, η drawn."""
+def _plant_campaign(folder: Path, plant: str, runs: int, hard: bool = False) -> Path:
+    """``runs`` 60 s runs of the shipped base scenario (NPA) on ``plant``, η drawn.
+
+    ``hard``: the issue-23 case, in light turbulence with engine 1 out as well at the fault time.
+    """
     folder.mkdir()
     base = yaml.safe_load(BASE.read_text())
     base["duration_s"] = 60.0
+    if hard:
+        base["faults"].append({"kind": "engine_out", "engine": 1, "time_s": 10.0})
+        base["mismatch"] = {"turbulence": {"severity": "light"}, "seed": 7}
     (folder / "base.yaml").write_text(yaml.safe_dump(base, sort_keys=False))
     campaign = {
         "name": f"bench-{plant}",
@@ -201,6 +213,26 @@ def _runs_per_core_s(pool: _Pool, folder: Path, plant: str, runs: int) -> dict:
     }
 
 
+def _per_thousand(pool: _Pool, folder: Path, runs: int) -> dict:
+    """Seconds per 1,000 hard 60 s JSBSim runs on ``pool`` (two processes), from ``runs``."""
+    from ftcsim.harness.campaign.execute import run_record, task_for
+    from ftcsim.harness.campaign.spec import load_campaign
+
+    path = _plant_campaign(folder, "jsbsim", runs, hard=True)
+    lc = load_campaign(path)
+    warm = task_for(lc, lc.runs[0])  # each worker's JSBSim model built before the clock starts
+    assert all(r["status"] == "ok" for r in pool.pool.map(run_record, [warm] * 4))
+    wall, records = pool.campaign(lc, folder / "store", path)
+    statuses = [json.loads(b)["status"] for b in records.values()]
+    return {
+        "runs": runs,
+        "wall_s": wall,
+        "runs_per_s": runs / wall,
+        "s_per_1000_runs": 1000.0 * wall / runs,
+        "not_ok": sum(s != "ok" for s in statuses),
+    }
+
+
 def _process_time(_: int) -> float:
     """The CPU time of the worker it runs in (top-level: it runs in workers)."""
     return time.process_time()
@@ -211,6 +243,9 @@ def main() -> None:
     ap.add_argument("--samples", type=int, default=16, help="samples (runs = 2 x samples)")
     ap.add_argument("--repeat", type=int, default=1, help="rounds over the three pools; best kept")
     ap.add_argument("--plant-runs", type=int, default=6, help="60 s runs per plant (0: none)")
+    ap.add_argument(
+        "--thousand", type=int, default=40, help="hard 60 s JSBSim runs on 2 workers (0: none)"
+    )
     ap.add_argument("--tree", type=Path, default=ROOT, help="the checkout whose code is measured")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args()
@@ -226,6 +261,7 @@ def main() -> None:
     cpu = {n: [] for n in names}
     loads = []  # the 1-min load average after each round
     records, results, plants = [], [], {}  # records and results: one per pool and round
+    thousand: dict = {}
     with tempfile.TemporaryDirectory(prefix="ftcsim-bench-campaign-") as tmp:
         tmp = Path(tmp)
         path = _campaign(tmp, args.samples)
@@ -250,6 +286,8 @@ def main() -> None:
                 plants[plant] = _runs_per_core_s(
                     pools["local_1"], tmp / f"core-{plant}", plant, args.plant_runs
                 )
+            if args.thousand > 0:
+                thousand = _per_thousand(pools["local_2"], tmp / "thousand", args.thousand)
         finally:
             for pool in pools.values():
                 pool.close()
@@ -279,6 +317,8 @@ def main() -> None:
         "cpu_dask_over_local": best_cpu["dask_2"] / best_cpu["local_2"],
         **{f"runs_per_core_s_{p}_60s": r["runs_per_core_s"] for p, r in plants.items()},
         "plant_runs": plants,
+        "jsbsim_hard_60s_s_per_1000_runs_2_workers": thousand.get("s_per_1000_runs"),
+        "thousand": thousand,
         "rounds": {"wall_s": wall, "cpu_s": cpu, **_round_ratios(wall, cpu), "load_1min": loads},
         "startup_local_1_s": pools["local_1"].startup_s,
         "startup_local_2_s": pools["local_2"].startup_s,
@@ -331,6 +371,11 @@ def _show(out: dict) -> None:
     for plant, r in out["plant_runs"].items():
         print(f"  runs_per_core_s_{plant}_60s = {r['runs_per_core_s']:.2f}  ({r['runs']} runs, "
               f"{r['not_ok']} not ok)")  # fmt: skip
+    if out["thousand"]:
+        t = out["thousand"]
+        print(f"  1,000 hard 60 s JSBSim runs on 2 workers: {t['s_per_1000_runs']:.0f} s  "
+              f"(from {t['runs']} runs, {t['runs_per_s']:.2f} runs/s, {t['not_ok']} not ok; "
+              "target <= 240 s)")  # fmt: skip
     print(f"  identical records and results: {out['identical']}")
 
 

@@ -13,7 +13,9 @@ it.
 
 BLAS threads are pinned to one (threadpoolctl) because threading only adds jitter at 8 × 8.
 
-Usage: ``python benchmarks/controller_step.py [--json] [--weights paper|tuned] [--steps N]``.
+Usage: ``python benchmarks/controller_step.py [--json] [--weights paper|tuned] [--steps N]
+[--breakdown]``. ``--breakdown`` also times the compiled step's parts alone
+(:func:`breakdown`) and adds ``breakdown`` to the JSON.
 ``--json`` prints exactly one object:
 ``{"care_us": …, "compile_s": …, "backends": {NAME: {"step_us": …, "ratio_to_care": …,
 "residual": …, "fallbacks_per_step": …}}}`` where residual is the largest relative CARE residual
@@ -31,6 +33,7 @@ from __future__ import annotations
 import argparse
 import gc
 import json
+import math
 import sys
 import time
 
@@ -103,12 +106,115 @@ def time_backend(name, model, Q_out, R, xs, z, passes, x_trim):
     return float(np.median(times)) / 1e3, residual, full / n, steps / n, extra
 
 
+def breakdown(law: CompiledFPRELaw, x, z, extra: dict, repeat: int = 20000) -> dict:
+    """Where a compiled step's time goes: each part timed alone on the last call's matrices.
+
+    The parts are the kernel's own functions, each called ``repeat`` times in one compiled loop
+    on the matrices the law's last call left; a step's estimate weighs each by how often a step
+    of the timed run did it (``extra``). ``call`` is the whole :meth:`CompiledFPRELaw.control`
+    on a restarted copy of that call's state, the rest of it (A(x), the feed-forward's
+    ``dgesv``, the gain, the Python call) by difference.
+    """
+    import numba
+
+    from ftcsim.controllers import compiled as ck
+
+    p = law.plan
+    n, ma, nn, pp = p.n, p.ma, p.n * p.n, p.n * (p.n + 1) // 2
+    A, T = p.A.copy(), p.T.copy()
+    E = p.fpar[nn : 2 * nn].reshape(n, n).copy()
+    Bh = ck._input_factor(E, ma)
+    V = np.asarray(law.V, dtype=float)
+    K = A - E @ T
+    Rm, TA, X, Y, Yn, Q, L = (np.zeros((n, n)) for _ in range(7))
+    TB = np.zeros((n, ma))
+    LU, Ji = np.zeros((pp, pp)), np.zeros((pp, pp))
+    piv = np.zeros(pp, np.int32)
+    b, d, w = (np.zeros(pp) for _ in range(3))
+    S, Zc, wr, wi = np.zeros((n, n)), np.zeros((n, n)), np.zeros(n), np.zeros(n)
+    lwork = np.zeros(16 * n)
+    iwork = np.zeros(ck._IW_LEN + 2 * n, np.int32)
+    ck._lyapunov_factor(K, LU, piv, Ji, w)
+    ck._certificate(Ji, Y, X, b, d)
+
+    @numba.njit
+    def t_factor(k, K, LU, piv, Ji, w):
+        for _ in range(k):
+            ck._lyapunov_factor(K, LU, piv, Ji, w)
+
+    @numba.njit
+    def t_solve(k, Ji, C, X, b, d):
+        for _ in range(k):
+            ck._lyapunov_solve(Ji, C, X, b, d)
+
+    @numba.njit
+    def t_residual(k, A, Bh, T, V, TA, TB, Rm):
+        for _ in range(k):
+            ck._residual(A, Bh, T, V, TA, TB, Rm, 1.0)
+
+    @numba.njit
+    def t_certifies(k, Y, A, E, T, K, Q, L):
+        for _ in range(k):
+            ck._certifies(Y, A, E, T, K, Q, L)
+
+    @numba.njit
+    def t_update(k, K, Ji, Y, Yn, Q, X, b, d):
+        for _ in range(k):
+            Y0 = Y.copy()
+            ck._certificate_update(K, Ji, Y, Yn, Q, X, b, d)
+            Y[:] = Y0
+
+    @numba.njit
+    def t_eig(k, K, S, Zc, wr, wi, lwork, iwork):
+        for _ in range(k):
+            ck._eigenvalue_proof(K, S, Zc, wr, wi, lwork, iwork)
+
+    def timed(f, *a, k=repeat):
+        f(2, *a)
+        best = math.inf
+        for _ in range(3):
+            t0 = time.perf_counter_ns()
+            f(k, *a)
+            best = min(best, (time.perf_counter_ns() - t0) / k / 1e3)
+        return best
+
+    part = {
+        "factor_and_invert_us": timed(t_factor, K, LU, piv, Ji, w, k=repeat // 10),
+        "chord_solve_us": timed(t_solve, Ji, Rm, X, b, d),
+        "residual_us": timed(t_residual, A, Bh, T, V, TA, TB, Rm),
+        "certificate_check_us": timed(t_certifies, Y, A, E, T, K, Q, L),
+        "certificate_update_us": timed(t_update, K, Ji, Y, Yn, Q, X, b, d),
+        "eigenvalue_proof_us": timed(t_eig, K, S, Zc, wr, wi, lwork, iwork, k=repeat // 10),
+    }
+    work, ipar = p.work.copy(), p.ipar.copy()
+    calls = []
+    for _ in range(repeat // 10):
+        p.work[...] = work
+        p.ipar[...] = ipar
+        t0 = time.perf_counter_ns()
+        law.control(x, z)
+        calls.append(time.perf_counter_ns() - t0)
+    part["call_us"] = float(np.median(calls)) / 1e3
+    per_step = {
+        "factorizations": extra["factorizations_per_step"] * part["factor_and_invert_us"],
+        "chord steps": extra["refinements_per_step"]
+        * (part["chord_solve_us"] + part["residual_us"]),
+        "start residuals (2)": 2.0 * part["residual_us"],
+        "certificate check": part["certificate_check_us"],
+        "eigenvalue proofs": extra["eigenvalue_proofs_per_step"] * part["eigenvalue_proof_us"],
+    }
+    return {"parts_us": part, "per_step_us": per_step}
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--json", action="store_true", help="print one JSON object only")
     ap.add_argument("--weights", choices=("paper", "tuned"), default="paper")
     ap.add_argument("--steps", type=int, default=200, help="states per pass (100 Hz)")
     ap.add_argument("--passes", type=int, default=5)
+    ap.add_argument(
+        "--breakdown", action="store_true", help="also time the compiled step's parts alone"
+    )
     args = ap.parse_args(argv)
 
     ac = dc8.cruise()
@@ -155,6 +261,13 @@ def main(argv: list[str] | None = None) -> int:
         finally:
             gc.enable()
         care_us = float(np.median(care)) / 1e3
+        parts = None
+        if args.breakdown:  # a law flown to the path's middle, its next call taken apart
+            law = make_law("compiled", model, Q_out, R, ac.trim_state)
+            mid = len(xs) // 2
+            for x in xs[:mid]:
+                law.control(x, z)
+            parts = breakdown(law, xs[mid], z, results["compiled"][4])
 
     out = {
         "care_us": care_us,
@@ -170,6 +283,8 @@ def main(argv: list[str] | None = None) -> int:
             for name, (s, r, full, _, extra) in results.items()
         },
     }
+    if parts is not None:
+        out["breakdown"] = parts
     if args.json:
         print(json.dumps(out))
         return 0
@@ -192,6 +307,15 @@ def main(argv: list[str] | None = None) -> int:
         f"{extra['eigenvalue_proofs_per_step']:.3f} of the Hurwitz proofs by eigenvalues "
         "(the rest by the Lyapunov certificate)"
     )
+    if parts is not None:
+        print("compiled step, its parts alone (us):")
+        for key, val in parts["parts_us"].items():
+            print(f"  {key:<24} {val:8.2f}")
+        print("  per step, weighed by how often a step did each:")
+        for key, val in parts["per_step_us"].items():
+            print(f"  {key:<24} {val:8.2f}")
+        rest = parts["parts_us"]["call_us"] - sum(parts["per_step_us"].values())
+        print(f"  {'the rest (by difference)':<24} {rest:8.2f}  (A(x), dgesv, gain, the call)")
     return 0
 
 
