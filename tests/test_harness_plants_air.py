@@ -12,6 +12,7 @@ from ftcsim.aircraft import dc8
 from ftcsim.harness.plants.air import (
     AirMass,
     DrydenTurbulence,
+    TurbulenceField,
     dryden_parameters,
     gust_input_matrix,
     gust_profile,
@@ -530,3 +531,17 @@ def test_jsbsim_plant_in_the_generators_air_starts_again_with_the_same_air():
     p.close()
     np.testing.assert_allclose(runs[1], runs[0], rtol=1e-12, atol=1e-12)
     assert abs(runs[0][0] - p.x_trim[0]) > 1e-2  # the air moved the aircraft
+
+
+def test_the_turbulence_step_in_floats_is_the_matrix_step():
+    # JSBSim's per-frame call builds no arrays; it must be the native plants' step to rounding
+    par = dryden_parameters("moderate", H_FT, V_FPS, SPAN_FT)
+    a, b = TurbulenceField(par, 1.0 / 120.0, 5), TurbulenceField(par, 1.0 / 120.0, 5)
+    rng = np.random.default_rng(2)
+    for _ in range(600):  # more than one block of the generator
+        th, ph, ps, track = rng.uniform(-1.0, 1.0, 4) * np.array([0.5, 1.0, 3.0, 3.0])
+        gust_ned, pqr = a.step(ned_to_body(th, ph, ps), track)
+        floats = b.step_euler(th, ph, ps, track)
+        np.testing.assert_allclose(floats[:3], gust_ned, rtol=0, atol=1e-13)
+        np.testing.assert_allclose(floats[3:], pqr, rtol=0, atol=1e-15)
+        assert np.array_equal(a.path_sample, b.path_sample)

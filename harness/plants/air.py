@@ -465,6 +465,29 @@ class TurbulenceField:
         pqr_ned = np.array([c * p - s * q, s * p + c * q, r])
         return np.array([c * u - s * v, s * u + c * v, w]), Tl2b @ pqr_ned
 
+    def step_euler(
+        self, theta_rad: float, phi_rad: float, psi_rad: float, track_rad: float
+    ) -> tuple[float, float, float, float, float, float]:
+        """:meth:`step` at the attitude (θ, φ, ψ), in plain floats (JSBSim's per-frame call).
+
+        Returns the NED gust velocity (ft/s) and the body-axis rotational gusts (rad/s) as six
+        floats: ``step(ned_to_body(θ, φ, ψ), χ)`` to rounding, without building any array.
+        """
+        y = self.generator.step()
+        self.path_sample = y
+        c, s = math.cos(track_rad), math.sin(track_rad)
+        u, v, w, p, q, r = y.tolist()
+        pn, pe, pd = c * p - s * q, s * p + c * q, r  # the rotational gusts in NED
+        cth, sth = math.cos(theta_rad), math.sin(theta_rad)
+        cph, sph = math.cos(phi_rad), math.sin(phi_rad)
+        cps, sps = math.cos(psi_rad), math.sin(psi_rad)
+        pb = cth * cps * pn + cth * sps * pe - sth * pd  # the rows of ned_to_body
+        qb = (sph * sth * cps - cph * sps) * pn + (sph * sth * sps + cph * cps) * pe
+        qb += sph * cth * pd
+        rb = (cph * sth * cps + sph * sps) * pn + (cph * sth * sps - sph * cps) * pe
+        rb += cph * cth * pd
+        return c * u - s * v, s * u + c * v, w, pb, qb, rb
+
 
 def gust_input_matrix(derivatives: dict[str, float]) -> np.ndarray:
     """How the wind enters the native plants' dynamics: ẋ += F · [u_w, v_w, w_w, p_g, q_g, r_g].

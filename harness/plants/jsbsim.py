@@ -851,10 +851,9 @@ class JSBSimPlant(Plant):
         ``aero/gust/*-rad_sec`` from their rates (:mod:`ftcsim.aircraft.jsbsim_xml`).
         """
         th, ph, ps, vn, ve, vd = map(_READ, self._field_read)
-        Tl2b = ned_to_body(th, ph, ps)
         track = track_azimuth_rad((vn, ve, vd), self.atmosphere.wind_ned_fps)
-        gust_ned, pqr = self.turbulence.step(Tl2b, track)
-        for node, value in zip(self._field_write, (*gust_ned.tolist(), *pqr.tolist()), strict=True):
+        gusts = self.turbulence.step_euler(th, ph, ps, track)
+        for node, value in zip(self._field_write, gusts, strict=True):
             node.set_double_value(value)
 
     def advance(self, cmd_rad, n_steps: int) -> None:
