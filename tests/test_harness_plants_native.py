@@ -88,3 +88,29 @@ def test_rudder_with_eta_zero_has_no_effect_on_plant(ac, plant_name):
     for _ in range(240):
         plant.step(np.array([0.001, -0.002, 0.3]))
     assert abs(plant.x[5] - finals[2][5]) > 1e-3
+
+
+def test_a_floating_surface_trails_the_flow_relative_to_the_air_not_the_ground(ac):
+    """In a steady crosswind the trimmed aircraft flies with no sideslip relative to the air.
+
+    Its ground-relative side velocity is the wind's (50 ft/s, β_ground ≈ 3.5°): a free rudder
+    that trailed it would float to k·β_ground ≈ 0.03 rad. It trails the air-relative flow, as
+    the aerodynamics see it, and stays where that flow puts it (β_air = 0: at zero).
+    """
+    from ftcsim.aircraft.surfaces import floating_position_rad
+    from ftcsim.harness.plants.air import native_air
+    from ftcsim.harness.scenario.air import Air, WindSection
+    from ftcsim.harness.scenario.faults import FloatingFault
+
+    dt = 1.0 / 120.0
+    air, F = native_air(Air(wind=WindSection(east_fps=50.0)), ac, ac.altitude_ft, ac.U0_fps, dt)
+    p = NativePlant("nonlinear", ac.exact_model().f, dt, aircraft=ac, air=air, gust_matrix=F)
+    p.initialize(ac.trim_state, np.zeros(3), ACT)
+    assert p._x[1] == pytest.approx(50.0)  # the integrated (ground-relative) side velocity
+    p.inject_fault(FloatingFault(surface="rudder", time_s=0.0))
+    for _ in range(120):
+        p.step(np.zeros(3))
+    x_air = p.x
+    expected = floating_position_rad("rudder", *x_air[:6])
+    assert abs(expected) < 1e-3  # the air-relative flow has (almost) no sideslip
+    assert p.surfaces_rad[2] == pytest.approx(expected, abs=2e-3)

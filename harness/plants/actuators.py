@@ -80,15 +80,16 @@ class SurfaceLayer:
         else:  # the schema admits no other kind
             raise ValueError(f"unknown fault kind {fault.kind!r}")
 
-    def advance(self, cmd_rad: np.ndarray, x: np.ndarray) -> list[float]:
+    def advance(self, cmd_rad: np.ndarray, x_air: np.ndarray) -> list[float]:
         """Move the surfaces one step towards ``cmd_rad`` and return the effective deflections.
 
         Parameters
         ----------
         cmd_rad : ndarray, shape (3,)
             Commanded deflections, rad.
-        x : ndarray, shape (8,)
-            Current stability-axis state (for floating surfaces).
+        x_air : ndarray, shape (8,)
+            Current stability-axis state relative to the air (velocity less the wind, rates less
+            the rotational gusts): the flow a floating surface trails. In still air the state.
 
         Returns
         -------
@@ -104,7 +105,7 @@ class SurfaceLayer:
                 pos = self._hold[i]
             elif mode == "floating":
                 target = floating_position_rad(
-                    SURFACES[i], x[0], x[1], x[2], x[3], x[4], x[5], self._floating
+                    SURFACES[i], *(float(v) for v in x_air[:6]), self._floating
                 )
                 pos += (target - pos) * self._float_gain
                 pos = max(-lim, min(lim, pos))

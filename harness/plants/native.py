@@ -246,17 +246,27 @@ class NativePlant(Plant):
         return self.engines.wrench(x[0], x[1], x[2])
 
     def step(self, cmd_rad: np.ndarray) -> None:
-        """Move the surfaces, then integrate one RK4 step with them held."""
-        u_eff = np.array(self._layer.advance(cmd_rad, self._x))
-        if self.engines is not None:
-            self.engines.advance(self.dt_s)  # before the step, as JSBSim's FCS and turbine
+        """Move the surfaces, then integrate one RK4 step with them held.
+
+        In moving air the wind of the step is drawn first: a free (floating) surface trails the
+        flow relative to the air, as the aerodynamics see it (U − u_w, V − v_w, W − w_w,
+        P − p_g, Q − q_g, R − r_g), not the ground-relative state that is integrated.
+        """
         if self._air is None:
+            u_eff = np.array(self._layer.advance(cmd_rad, self._x))
+            if self.engines is not None:
+                self.engines.advance(self.dt_s)  # before the step, as JSBSim's FCS and turbine
             self._x = rk4_step(self._f, self._x, u_eff, self.dt_s)
             return
-        x = self._x
+        x = self._x  # ground-relative velocity, inertial rates
         air_uvw = x[:3] - self._wind_body[:3]
         w = self._air.step(self._k * self.dt_s, x[6], x[7], self._psi, x[:3], air_uvw)
         self._wind_body = w
+        x_air = x.copy()  # what the aerodynamics and a free surface see
+        x_air[:6] -= w
+        u_eff = np.array(self._layer.advance(cmd_rad, x_air))
+        if self.engines is not None:
+            self.engines.advance(self.dt_s)  # before the step, as JSBSim's FCS and turbine
         push = self._F @ w
         f = self._f0
         eng = None if self.engines is None or self.engines.static else self.engines.add_rates
