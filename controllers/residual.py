@@ -84,7 +84,41 @@ floating rudder, to first order a change of N_v and N_r, is then told from a yaw
 only by its loss of authority, and a loss only through the part of the command that does not
 follow the state (the reference, the law's feed-forward). What is left is reported as the rank.
 
-4. The threshold: a false-alarm rate per flight hour
+4. Model uncertainty: a threshold that allows for it
+---------------------------------------------------
+The other way with an uncertain model is to keep every fault direction and raise the threshold
+by what the stated model error can do to the statistic — the threshold selector of
+Emami-Naeini, Akhter & Rock ("Effect of model uncertainty on failure detection: the threshold
+selector", IEEE TAC 33(12), 1988) and the adaptive threshold of observer-based diagnosis (Frank
+& Ding, "Survey of robust residual generation and evaluation methods in observer-based fault
+detection systems", J. Process Control 7(6), 1997; Ding, *Model-based Fault Diagnosis
+Techniques*, Springer 2008, ch. 9–12: the threshold is the bound of the residual's model-error
+part over the stated uncertainty, evaluated on the actual input and state). Here in the GLR's
+own terms. Each stated error (``uncertainty_bounds``) is a term Δ_j φ_j in one row of ẋ with
+|Δ_j| ≤ c_j: φ_j the air-relative state's deviation from trim (a stability derivative), the
+model's deflection of a surface (a control derivative). Linear in Δ, it leaves in the
+innovations Σ_j ρ^u_j Δ_j, ρ^u_j = H M^u_j with the signature M^u_j from the filter's *start*
+(the error acts from the start, not from the onset: what it left in the state estimate before
+the onset is in the innovations after it). A hypothesis' score then is z = z₀ + Σ_j J_fu,j Δ_j
+(J_fu = Σ ρ_fᵀ S⁻¹ ρ^u, the information across the fault and the error), z₀ the healthy,
+error-free score, and in the whitened coordinates of the hypothesis (J = V Λ Vᵀ on its range)
+√g moves by at most
+
+    β = Σ_j c_j ‖Λ^-½ Vᵀ J_fu,j‖
+
+(the triangle inequality; √g is a distance from the convex null set in those coordinates, so
+1-Lipschitz, the composite null of ν ≤ ν0 included). The test compares the robust statistic
+g_rob = (√g − β)₊² with the threshold of section 5: for any error within the bounds,
+P(g_rob > h) ≤ P(g₀ > h), so the stated false-alarm rate holds for the linear model. β is
+computed on the data (the state and the commands actually flown), so it is large in a
+manoeuvre or an initial transient and small in quiet flight; the price is that a fault is seen
+only where its signature stands out of the error's by more than β — a loss through the part of
+the command that does not follow the state, or once the state is quiet. The constant force and
+moments a mismatched trim leaves (mass, c.g.) are not in this bound but in the filter, as bias
+states (section 1; Friedland 1969): the filter estimates them, and a fault after that is seen
+against the estimate.
+
+5. The threshold: a false-alarm rate per flight hour
 ---------------------------------------------------
 Per hour the test makes N_tests = (3600 / stride_s) × (window_s / stride_s) × (hypotheses) ×
 (surfaces) comparisons. By the union (Bonferroni) bound the expected number of alarms per hour is
@@ -98,7 +132,7 @@ smallest rate at which it would have fired, p × N_tests, is reported
 (:attr:`GLRDiagnoser.alarm_rate_per_hour`): one fault-free flight gives its alarms at every
 stated rate.
 
-5. Decision
+6. Decision
 -----------
 After ``warmup_s``, at each evaluation: of the hypotheses whose statistic exceeds its threshold,
 on surfaces not yet declared, the one with the smallest p-value is declared (its surface, kind
@@ -278,6 +312,11 @@ class ResidualConfig:
         Correlation time of the bias states, s.
     nuisance : tuple of tuple of int
         Entries (row, column) of A whose errors are projected out (section 3).
+    uncertainty_bounds : tuple of tuple (int, int, float)
+        Stated model errors the threshold allows for (section 4): (row r, source c, bound),
+        a term Δ φ_c in ẋ_r with |Δ| ≤ bound; φ_c is the air-relative state's deviation from
+        trim (c < n) or the model's deflection of surface c − n (n ≤ c < n + m), bound in ẋ_r's
+        unit per φ_c's. Not with ``nuisance``.
     effectiveness_uncertainty : float
         ν0 ∈ [0, 1): a healthy surface may be this much weaker than the model's.
     delay_steps : int
@@ -314,6 +353,7 @@ class ResidualConfig:
     bias_sigma: tuple[float, ...] = ()
     bias_tau_s: float = 60.0
     nuisance: tuple[tuple[int, int], ...] = ()
+    uncertainty_bounds: tuple[tuple[int, int, float], ...] = ()
     effectiveness_uncertainty: float = 0.0
     delay_steps: int = 0
     window_s: float = 2.0
@@ -350,6 +390,26 @@ class ResidualConfig:
         for r, c in self.nuisance:
             if not (0 <= r < n and 0 <= c < n):
                 raise _bad("nuisance", self.nuisance, f"entries (row, column) in 0..{n - 1}")
+        for item in self.uncertainty_bounds:
+            ok = len(item) == 3
+            if ok:
+                r, c, b = item
+                ok = (
+                    isinstance(r, int)
+                    and isinstance(c, int)
+                    and 0 <= r < n
+                    and 0 <= c < n + m
+                    and math.isfinite(b)
+                    and b >= 0
+                )
+            if not ok:
+                raise _bad(
+                    "uncertainty_bounds",
+                    item,
+                    f"(row 0..{n - 1}, source 0..{n + m - 1}, bound >= 0)",
+                )
+        if self.uncertainty_bounds and self.nuisance:
+            raise _bad("uncertainty_bounds", self.uncertainty_bounds, "no nuisance entries too")
         for name in ("float_lag_s", "bias_tau_s", "window_s", "stride_s", "false_alarms_per_hour"):
             v = getattr(self, name)
             if isinstance(v, bool) or not (math.isfinite(v) and v > 0):
@@ -570,6 +630,14 @@ class GLRDiagnoser:
             G[:, self.n_fault + j] = Gx[:, r]
         self._G_in = G
         self._nu_cols = np.array([c for _, c in nu], dtype=int)
+        # the stated model errors (section 4): their signatures from the filter's start
+        unc = [(int(r), int(c), float(b)) for r, c, b in cfg.uncertainty_bounds if b > 0]
+        self.n_unc = len(unc)
+        self._G_u = np.zeros((self.N, self.n_unc))
+        for j, (r, _, _) in enumerate(unc):
+            self._G_u[:, j] = Gx[:, r]
+        self._unc_src = np.array([c for _, c, _ in unc], dtype=int)
+        self._unc_bound = np.array([b for _, _, b in unc], dtype=float)
         self.n_onsets = max(1, round(cfg.window_s / cfg.stride_s))
         self._stride = max(1, round(cfg.stride_s / self.T))
         self.n_tests_per_hour = tests_per_hour(cfg.window_s, cfg.stride_s, m)
@@ -600,6 +668,7 @@ class GLRDiagnoser:
         self._P = self.Phi @ self._P0 @ self.Phi.T + self.Q_d
         self._Phi_e = self.Phi.copy()
         self._converged = False
+        self._M_u = np.zeros((N, self.n_unc))  # the stated errors' signatures since the start
         self._clear_onsets()
         del n, N
 
@@ -608,6 +677,7 @@ class GLRDiagnoser:
         self._M = np.zeros((No, N, C))
         self._J = np.zeros((No, C, C))
         self._z = np.zeros((No, C))
+        self._J_fu = np.zeros((No, self.n_fault, self.n_unc))  # fault × stated-error information
         self._count = np.zeros(No, dtype=int)
         self._active = np.zeros(No, dtype=bool)
         self._onset_t = np.zeros(No)
@@ -756,12 +826,18 @@ class GLRDiagnoser:
         phi = self._regressors(self._d_model, f, y_hat)
         act = self._active
         self._M[act] = self.Phi_e_apply(self._M[act]) + self._G_in[None] * phi[act][:, None, :]
+        if self.n_unc:
+            self._M_u = self.Phi_e_apply(self._M_u) + self._G_u * self._unc_regressors(y_hat)
         K, W = self._gain()
         e = y - self.H @ s_pred
         we = W @ e
-        rho = (W @ self.H) @ self._M[act]  # (onsets, n, C)
+        WH = W @ self.H
+        rho = WH @ self._M[act]  # (onsets, n, C)
         self._J[act] += np.matmul(rho.transpose(0, 2, 1), rho)
         self._z[act] += np.einsum("onc,n->oc", rho, we)
+        if self.n_unc:
+            rho_u = WH @ self._M_u  # (n, U): the stated errors' innovations per unit error
+            self._J_fu[act] += np.einsum("onf,nu->ofu", rho[:, :, : self.n_fault], rho_u)
         self._count[act] += 1
         self._s = s_pred + K @ e
         self.innovation = we
@@ -827,12 +903,17 @@ class GLRDiagnoser:
             phi[:, self.n_fault :] = (x_air - self._x0)[self._nu_cols]
         return phi
 
+    def _unc_regressors(self, x_air: np.ndarray) -> np.ndarray:
+        """φ of the stated model errors over the period: state deviation or deflection."""
+        return np.concatenate([x_air - self._x0, self._d_model])[self._unc_src]
+
     def _start_onset(self, t_meas: float) -> None:
         """Open a new onset at the current filter step (replacing the oldest)."""
         k = self._next_slot
         self._M[k] = 0.0
         self._J[k] = 0.0
         self._z[k] = 0.0
+        self._J_fu[k] = 0.0
         self._count[k] = 0
         self._active[k] = True
         self._onset_t[k] = t_meas
@@ -855,17 +936,42 @@ class GLRDiagnoser:
         return 0.5 * (Jp + Jp.transpose(0, 2, 1)), zp, np.einsum("oii->oi", Jff)
 
     def _glr(
-        self, Js: np.ndarray, zs: np.ndarray, scale: np.ndarray
+        self,
+        Js: np.ndarray,
+        zs: np.ndarray,
+        scale: np.ndarray,
+        Ju: np.ndarray | None = None,
     ) -> tuple[float, int, np.ndarray]:
-        """Statistic against the composite null (ν ≤ ν0), its rank and the estimate θ̂."""
+        """Statistic against the composite null (ν ≤ ν0), its rank and the estimate θ̂.
+
+        With stated model errors (``Ju``: the hypothesis' information across them, one column
+        per error) the statistic is the robust one of section 4, (√g − β)₊², β the largest
+        shift the errors within their bounds can give √g.
+        """
+        _, g_rob, r, theta = self._glr_both(Js, zs, scale, Ju)
+        return g_rob, r, theta
+
+    def _glr_both(
+        self,
+        Js: np.ndarray,
+        zs: np.ndarray,
+        scale: np.ndarray,
+        Ju: np.ndarray | None = None,
+    ) -> tuple[float, float, int, np.ndarray]:
+        """:meth:`_glr` with the plain statistic too: (g, g_rob, rank, θ̂)."""
         lam, V = np.linalg.eigh(Js)
         tol = RANK_TOLERANCE * max(float(np.max(scale)), 1e-300)
         keep = lam > tol
         r = int(keep.sum())
         if r == 0:
-            return 0.0, 0, np.zeros(len(zs))
+            return 0.0, 0.0, 0, np.zeros(len(zs))
         Vk = V[:, keep]
         theta = Vk @ ((Vk.T @ zs) / lam[keep])
+        shift = 0.0
+        if Ju is not None and Ju.size:
+            # each error's whitened shift of the estimate, ‖Λ^-½ Vᵀ J_fu e_j‖, times its bound
+            Wu = (Vk.T @ Ju) / np.sqrt(lam[keep])[:, None]
+            shift = float(np.sqrt(np.sum(Wu * Wu, axis=0)) @ self._unc_bound)
         g = float(zs @ theta)
         # the null: θ = ν e_ν with ν ≤ ν0 (e_ν the authority column, first)
         Je = Js[:, 0]
@@ -876,7 +982,9 @@ class GLRDiagnoser:
             d[0] -= nu
             # the statistic on the hypothesis' range (Js θ̂ = z on it)
             g = float(d @ Js @ d)
-        return max(g, 0.0), r, theta
+        g = max(g, 0.0)
+        g_rob = max(math.sqrt(g) - shift, 0.0) ** 2 if shift > 0.0 else g
+        return g, g_rob, r, theta
 
     def _tests(
         self, slots: np.ndarray, Jp: np.ndarray, zp: np.ndarray, diag: np.ndarray
@@ -884,7 +992,10 @@ class GLRDiagnoser:
         """Every hypothesis of every watched surface at the onsets ``slots``; the best alarm.
 
         Also sets each surface's statistic, rank, fit and alarm rate (the smallest stated rate
-        at which it would have fired).
+        at which it would have fired). A comparison fires when its (robust) statistic exceeds
+        its threshold; of those that fire, the best is the one of largest likelihood, the
+        plain statistic's smallest p (the change time and surface are maximum-likelihood
+        estimates; the stated model errors' allowance decides only whether to alarm).
         """
         best: tuple[float, int, str, int, np.ndarray] | None = None
         for i in range(self.m):
@@ -896,7 +1007,8 @@ class GLRDiagnoser:
                 cols = [base + c for c in HYPOTHESIS_COLUMNS[hyp]]
                 ix = np.ix_(cols, cols)
                 for o in slots:
-                    g, r, theta = self._glr(Jp[o][ix], zp[o][cols], diag[o][cols])
+                    Ju = self._J_fu[o][cols] if self.n_unc else None
+                    g_ml, g, r, theta = self._glr_both(Jp[o][ix], zp[o][cols], diag[o][cols], Ju)
                     if r == 0:
                         continue
                     p = chi2_logsf(g, r)
@@ -906,8 +1018,10 @@ class GLRDiagnoser:
                         j_nu = float(Jp[o][cols[0], cols[0]])
                         std = 1.0 / math.sqrt(j_nu) if j_nu > 0 else math.inf
                         self._fit[i] = (hyp, theta, std)
-                    if g > self.thresholds[r] and (best is None or p < best[0]):
-                        best = (p, i, hyp, int(o), theta)
+                    if g > self.thresholds[r]:
+                        p_ml = p if g_ml == g else chi2_logsf(g_ml, r)
+                        if best is None or p_ml < best[0]:
+                            best = (p_ml, i, hyp, int(o), theta)
             level = math.exp(p_best) * self.n_tests_per_hour if p_best < math.inf else math.inf
             self.alarm_rate_per_hour[i] = min(self.alarm_rate_per_hour[i], level)
         return best
@@ -946,7 +1060,7 @@ class GLRDiagnoser:
         return hyp, theta
 
     def _evaluate(self, t_s: float, t_meas: float) -> Declaration | None:
-        """Test at this evaluation; alarm, then declare after ``isolation_s`` (section 5)."""
+        """Test at this evaluation; alarm, then declare after ``isolation_s`` (section 6)."""
         cfg = self.config
         self.alarm_rate_per_hour = np.full(self.m, np.inf)
         self.statistic = np.zeros(self.m)
@@ -985,7 +1099,7 @@ class GLRDiagnoser:
             return self._declare(t_s, best)
         # the alarm: its onset's accumulators go on in the spare slot until the isolation
         o = best[3]
-        for arr in (self._M, self._J, self._z, self._count, self._onset_t, self._ramp):
+        for arr in (self._M, self._J, self._z, self._J_fu, self._count, self._onset_t, self._ramp):
             arr[pending] = arr[o]
         self._active[pending] = True
         self._alarm_s = t_s

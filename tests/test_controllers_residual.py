@@ -113,8 +113,58 @@ def test_a_floating_surface_is_handed_over_in_a_of_x():
 @pytest.mark.parametrize(
     ("name", "value"),
     [("window_s", 0.1), ("effectiveness_uncertainty", 1.0), ("delay_steps", -1),
-     ("false_alarms_per_hour", 0.0), ("eta_change", 0.0)],
+     ("false_alarms_per_hour", 0.0), ("eta_change", 0.0),
+     ("uncertainty_bounds", ((0, 4, 1.0),)), ("uncertainty_bounds", ((0, 0, -1.0),)),
+     ("uncertainty_bounds", ((2, 0, 1.0),))],
 )  # fmt: skip
 def test_bad_configuration_names_the_field(name, value):
     with pytest.raises(ValueError, match=f"ResidualConfig.{name}"):
         _lti_diagnoser(**{name: value})
+
+
+def test_the_robust_statistic_is_the_distance_less_the_largest_shift():
+    """√g_rob = √g − Σ c_j ‖Λ^-½ Vᵀ J_fu,j‖ (section 4), never below zero."""
+    d = _lti_diagnoser(uncertainty_bounds=((0, 0, 1.0), (1, 1, 0.5)))
+    J = np.array([[100.0]])
+    z = J @ np.array([0.5])  # √g = 5
+    Ju = np.array([[20.0, -4.0]])  # whitened shifts 2 and 0.4: β = 1·2 + 0.5·0.4 = 2.2
+    g, r, theta = d._glr(J, z, np.diag(J), Ju)
+    assert r == 1 and theta[0] == pytest.approx(0.5)
+    assert g == pytest.approx((5.0 - 2.2) ** 2)
+    assert d._glr(J, z, np.diag(J), 3.0 * Ju)[0] == 0.0  # a shift beyond √g: nothing left
+    assert d._glr(J, z, np.diag(J))[0] == pytest.approx(25.0)  # no stated error: g itself
+
+
+def _fly_lti(d: GLRDiagnoser, A_true: np.ndarray, eta_1_after_s: float = np.inf):
+    """A closed loop on a linear plant (u = −2 x + a square wave), the diagnoser watching."""
+    rng = np.random.default_rng(1)
+    x = np.array([0.3, -0.2])
+    u = np.zeros(2)
+    out = []
+    for k in range(240):
+        t = 0.05 * k
+        y = x + 0.01 * rng.standard_normal(2)
+        new = d.step(t, y, u if k else None)
+        if new is not None:
+            out.append(new)
+        ref = np.array([0.1 * np.sign(np.sin(t * 3.0)), 0.05 * np.sign(np.sin(t * 2.0))])
+        u = np.clip(-2.0 * y + ref, -0.5, 0.5)
+        eff = u * np.array([1.0, 0.0 if t >= eta_1_after_s else 1.0])
+        for _ in range(10):
+            x = x + 0.005 * (A_true @ x + eff)
+    return out
+
+
+def test_a_derivative_error_within_the_stated_bound_raises_no_alarm_and_a_loss_is_still_seen():
+    """The plant's A[0, 0] is −2 for the model's −1: with no bound stated (or one on another
+    entry) the healthy surface 0 is declared faulty; with |ΔA[0, 0]| ≤ 1 stated, nothing is;
+    and surface 1's loss at 5 s is still declared, on its surface, as a loss.
+    """
+    A_true = np.array([[-2.0, 0.0], [0.0, -1.0]])
+    for bounds in ((), ((1, 1, 1.0),)):
+        plain = _fly_lti(_lti_diagnoser(uncertainty_bounds=bounds), A_true)
+        assert plain and plain[0].surface == 0  # the derivative error reads as a fault
+    robust = _lti_diagnoser(uncertainty_bounds=((0, 0, 1.0),))
+    assert _fly_lti(robust, A_true) == []
+    lost = _fly_lti(_lti_diagnoser(uncertainty_bounds=((0, 0, 1.0),)), A_true, 5.0)
+    assert lost and (lost[0].surface, lost[0].kind) == (1, "loss") and lost[0].time_s > 5.0

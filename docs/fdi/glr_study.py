@@ -1,7 +1,8 @@
 """Measurements of the GLR residual test (``diagnosis: {kind: glr}``) for docs/fdi.md.
 
-``python3 docs/fdi/glr_study.py [--seeds N]`` flies ``scenarios/fdi/glr/rudder-loss.yaml``
-(exact plant, the fdi sensors' noise, 30 s, the filter designed for moderate air) and prints:
+``python3 docs/fdi/glr_study.py [--seeds N] [--config plain|robust]`` flies
+``scenarios/fdi/glr/rudder-loss.yaml`` (exact plant, the fdi sensors' noise, 30 s, the filter
+designed for moderate air) and prints:
 
 1. *Kinds*: each fault at 10 s (moderate air; the floating rudder and the hard-overs also in
    still air, hard-overs flown 14 s since the aircraft departs), its declarations.
@@ -11,6 +12,10 @@
    (Garwood: χ²₀.₉₅(2n + 2) / 2T). The recorded alarm level gives every stated rate λ at once:
    the evaluations (every 0.25 s) at which a test would have fired at λ, against the union
    bound's λ T.
+
+``--config robust`` adds the diagnoser's stated model uncertainty (:data:`ROBUST`: the
+derivative fractions its threshold allows for, the control derivatives' among them, and bias
+states for the trim's constant force and moments); ``plain`` (the default) is the scenario's.
 
 Every run is one process after the other (one core).
 """
@@ -41,6 +46,15 @@ MISMATCH = {
     "c.g. 0.10 MAC aft": {"mass": {"cg_shift_mac": 0.10}},
 }  # fmt: skip
 STILL = {"mismatch": {"turbulence": None}}
+#: The robust diagnoser: what it states of its own model (never the plant's mismatch).
+ROBUST = {
+    "diagnosis": {
+        "model_uncertainty": {"lateral": 0.3, "longitudinal": 0.35, "control": 0.15},
+        "bias_sigma": {"U_fps2": 0.5, "W_fps2": 5.0, "Q_radps2": 0.2},
+        "bias_tau_s": 600.0,
+    }
+}
+CONFIGS = {"plain": {}, "robust": ROBUST}
 KINDS = {
     "rudder loss": ({"surface": "rudder", "kind": "loss", "eta": 0.0}, {}),
     "aileron η = 0.5": ({"surface": "aileron", "kind": "loss", "eta": 0.5}, {}),
@@ -73,9 +87,9 @@ def _merge(base: dict, over: dict) -> dict:
     return out
 
 
-def fly(over: dict):
+def fly(over: dict, config: str = "plain"):
     """One run of the base scenario with ``over`` merged in: (scenario, result, declarations)."""
-    raw = _merge(yaml.safe_load(BASE.read_text()), over)
+    raw = _merge(_merge(yaml.safe_load(BASE.read_text()), CONFIGS[config]), over)
     raw["mismatch"] = {k: v for k, v in raw["mismatch"].items() if v is not None}
     sc = parse_scenario(raw)
     res = run_scenario(sc, progress=False)
@@ -91,21 +105,34 @@ def _levels(sc, res) -> np.ndarray:
     return level[stride::stride][t >= sc.diagnosis.warmup_s]
 
 
-def kinds() -> None:
-    """The table of each fault kind's declarations."""
-    print("| fault (at 10 s) | status | declarations: time (s), surface, kind, η or δ (rad) |")
-    print("|---|---|---|")
+def kinds(config: str, mismatch: str | None = None) -> None:
+    """The table of each fault kind's declarations (on a mismatch set's plant if named).
+
+    The delay is from the fault to the first declaration of its surface and kind.
+    """
+    print(
+        "| fault (at 10 s) | status | delay to the right declaration (s) "
+        "| declarations: time (s), surface, kind, η or δ (rad) |"
+    )
+    print("|---|---|---|---|")
+    mm = {} if mismatch is None else {"mismatch": MISMATCH[mismatch]}
     for name, (fault, over) in KINDS.items():
-        _, res, decl = fly({"faults": [{**fault, "time_s": 10.0}], **over})
+        _, res, decl = fly(_merge(mm, {"faults": [{**fault, "time_s": 10.0}], **over}), config)
         text = "; ".join(
             f"{e['time_s']:.2f} {e['surface']} {e['fault']} "
             + (f"η {e['eta']:.2f}" if e["position_rad"] is None else f"{e['position_rad']:+.3f}")
             for e in decl
         )
-        print(f"| {name} | {res.status} | {text or '—'} |", flush=True)
+        right = [
+            e["time_s"] - 10.0
+            for e in decl
+            if e["surface"] == fault["surface"] and e["fault"] == fault["kind"]
+        ]
+        delay = f"{right[0]:.2f}" if right else "missed"
+        print(f"| {name} | {res.status} | {delay} | {text or '—'} |", flush=True)
 
 
-def false_alarms(seeds: int) -> None:
+def false_alarms(seeds: int, config: str) -> None:
     """The table of fault-free flights: declarations, their bound, alarms at every rate."""
     cells = [(f"{sev} air", {"mismatch": {"turbulence": {"severity": sev}}}) for sev in
              ("light", "moderate", "severe")]  # fmt: skip
@@ -117,7 +144,7 @@ def false_alarms(seeds: int) -> None:
         n_decl, flown_h, levels = 0, 0.0, []
         first = []
         for seed in range(1, seeds + 1):
-            sc, res, decl = fly(_merge({"faults": [], "mismatch": {"seed": seed}}, over))
+            sc, res, decl = fly(_merge({"faults": [], "mismatch": {"seed": seed}}, over), config)
             n_decl += len(decl)
             if decl:
                 first.append(f"{decl[0]['time_s']:.1f} s {decl[0]['surface']} {decl[0]['fault']}")
@@ -138,11 +165,13 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, default=4)
     ap.add_argument("--only", choices=("kinds", "false-alarms"))
+    ap.add_argument("--config", choices=tuple(CONFIGS), default="plain")
+    ap.add_argument("--mismatch", choices=tuple(MISMATCH), help="kinds on this plant")
     args = ap.parse_args()
     if args.only in (None, "kinds"):
-        kinds()
+        kinds(args.config, args.mismatch)
     if args.only in (None, "false-alarms"):
-        false_alarms(args.seeds)
+        false_alarms(args.seeds, args.config)
 
 
 if __name__ == "__main__":

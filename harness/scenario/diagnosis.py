@@ -20,6 +20,8 @@ from ftcsim.harness.scenario.air import Severity
 
 __all__ = [
     "StateVectorSection",
+    "StateRateSection",
+    "ModelUncertainty",
     "AssumedDiagnosis",
     "DesignTurbulence",
     "EstimatorDiagnosis",
@@ -30,6 +32,8 @@ __all__ = [
 ]
 
 _Pos = Annotated[float, Field(gt=0.0)]
+_NonNeg = Annotated[float, Field(ge=0.0)]
+_Fraction = Annotated[float, Field(ge=0.0, le=1.0)]
 
 
 class StateVectorSection(StrictModel):
@@ -56,6 +60,49 @@ class StateVectorSection(StrictModel):
             self.theta_rad,
             self.phi_rad,
         )
+
+
+class StateRateSection(StrictModel):
+    """One number ≥ 0 per state's derivative, named with its unit (omitted: 0)."""
+
+    U_fps2: _NonNeg = 0.0
+    V_fps2: _NonNeg = 0.0
+    W_fps2: _NonNeg = 0.0
+    P_radps2: _NonNeg = 0.0
+    Q_radps2: _NonNeg = 0.0
+    R_radps2: _NonNeg = 0.0
+    theta_radps: _NonNeg = 0.0
+    phi_radps: _NonNeg = 0.0
+
+    def values(self) -> tuple[float, ...]:
+        """The eight numbers in the state order [U̇ V̇ Ẇ Ṗ Q̇ Ṙ θ̇ φ̇]."""
+        return (
+            self.U_fps2,
+            self.V_fps2,
+            self.W_fps2,
+            self.P_radps2,
+            self.Q_radps2,
+            self.R_radps2,
+            self.theta_radps,
+            self.phi_radps,
+        )
+
+
+class ModelUncertainty(StrictModel):
+    """The GLR diagnoser's stated derivative uncertainty: ± a fraction of each nominal value.
+
+    ``lateral``: the lateral aerodynamic derivatives (Y_v, Y_p, Y_r, L′_v, L′_p, L′_r, N′_v, N′_p,
+    N′_r: the V, P, R rows and columns of the model's aerodynamic part); ``longitudinal``: X_u,
+    X_w, Z_u, Z_w, M_u, M_w, M_q (with the Ẇ terms: the U, W, Q rows and columns); ``control``:
+    every entry of the control matrix B at trim. Each entry is its own unknown constant within
+    ± the fraction of its nominal value; the test's threshold allows the largest shift they can
+    give the statistic (:mod:`ftcsim.controllers.residual`, section 4). A user's declaration,
+    never the plant's mismatch.
+    """
+
+    lateral: _Fraction = 0.0
+    longitudinal: _Fraction = 0.0
+    control: _Fraction = 0.0
 
 
 class AssumedDiagnosis(StrictModel):
@@ -151,8 +198,10 @@ class GLRDiagnosis(StrictModel):
     Everything here is the diagnoser's own declaration: the sensors' grade (``measurement_sigma``,
     one σ per formed state) and transport delay (``delay_s``, whole control periods), the air it
     is designed for, how uncertain it holds its model (``effectiveness_uncertainty``: a healthy
-    surface may be up to this much weaker; ``bias_sigma``: slow moments a mismatched trim
-    leaves). It never reads ``mismatch``. (The residual module can also project out uncertain
+    surface may be up to this much weaker; ``model_uncertainty``: ± fractions of the
+    derivatives, allowed for in the threshold; ``bias_sigma``: σ of bias states on the state
+    derivatives, the constant force and moment a mismatched trim leaves, estimated by the
+    filter). It never reads ``mismatch``. (The residual module can also project out uncertain
     stability derivatives, ``ResidualConfig.nuisance``; it is not offered here: measured on the
     lateral ×0.7 plant it did not stop the false alarms and made the isolation unstable,
     docs/fdi.md.)
@@ -172,7 +221,8 @@ class GLRDiagnosis(StrictModel):
     design_turbulence: DesignTurbulence | None = None
     effectiveness_uncertainty: Annotated[float, Field(ge=0.0, lt=1.0)] = 0.0
     eta_change: Annotated[float, Field(gt=0.0, lt=1.0)] = 0.2
-    bias_sigma: StateVectorSection | None = None
+    model_uncertainty: ModelUncertainty | None = None
+    bias_sigma: StateRateSection | None = None
     bias_tau_s: Annotated[float, Field(gt=0.0, le=1e4)] = 60.0
 
     @model_validator(mode="after")

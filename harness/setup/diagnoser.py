@@ -30,7 +30,12 @@ from ftcsim.harness.plants.air import (
 )
 from ftcsim.harness.runtime.errors import InputError
 from ftcsim.harness.scenario.actuators import Actuator
-from ftcsim.harness.scenario.diagnosis import DesignTurbulence, EstimatorDiagnosis, GLRDiagnosis
+from ftcsim.harness.scenario.diagnosis import (
+    DesignTurbulence,
+    EstimatorDiagnosis,
+    GLRDiagnosis,
+    ModelUncertainty,
+)
 from ftcsim.harness.scenario.record import GUST_STATES
 from ftcsim.harness.scenario.sensors import delay_periods
 
@@ -40,6 +45,7 @@ __all__ = [
     "servo_model",
     "diagnoser_config",
     "glr_config",
+    "uncertainty_bounds",
     "floating_regressor",
 ]
 
@@ -222,6 +228,61 @@ def floating_regressor(U0_fps: float, model: FloatingModel = DC8_FLOATING) -> np
     return S
 
 
+#: The model's lateral and longitudinal state columns (and rows): V, P, R and U, W, Q.
+LATERAL_STATES = (1, 3, 5)
+LONGITUDINAL_STATES = (0, 2, 4)
+
+
+def uncertainty_bounds(
+    uncertainty: ModelUncertainty, ac: Aircraft
+) -> tuple[tuple[int, int, float], ...]:
+    """The GLR threshold's stated model errors: ± a fraction of each nominal derivative.
+
+    The aerodynamic part of the nominal model is minus the gust input matrix
+    (:func:`ftcsim.harness.plants.air.gust_input_matrix`: the aerodynamics are linear in the
+    air-relative velocity and rates); each of its nonzero entries in the lateral block (rows and
+    columns V, P, R) is bounded by ``lateral`` × its magnitude, in the longitudinal block (U, W,
+    Q) by ``longitudinal`` ×; each nonzero entry of the control matrix B at trim by ``control``
+    × (source n + surface). The nominal aircraft's values only: the controller's knowledge.
+
+    Parameters
+    ----------
+    uncertainty : ModelUncertainty
+        The stated fractions.
+    ac : Aircraft
+        The nominal aircraft (derivatives, trim, control matrix).
+
+    Returns
+    -------
+    tuple of (int, int, float)
+        :attr:`ftcsim.controllers.residual.ResidualConfig.uncertainty_bounds`.
+    """
+    A_aero = -gust_input_matrix(ac.derivatives)  # (8, 6): columns U V W P Q R
+    x_trim = np.asarray(ac.trim_state, dtype=float)
+    B0 = np.asarray(ac.sdc_model("consistent").B(x_trim), dtype=float)
+    n = len(x_trim)
+    tiny = 1e-12
+    out: list[tuple[int, int, float]] = []
+    for frac, block in (
+        (uncertainty.lateral, LATERAL_STATES),
+        (uncertainty.longitudinal, LONGITUDINAL_STATES),
+    ):
+        if frac <= 0:
+            continue
+        for r in block:
+            for c in block:
+                v = abs(float(A_aero[r, c]))
+                if v > tiny:
+                    out.append((r, c, frac * v))
+    if uncertainty.control > 0:
+        for r in range(n):
+            for j in range(B0.shape[1]):
+                v = abs(float(B0[r, j]))
+                if v > tiny:
+                    out.append((r, n + j, uncertainty.control * v))
+    return tuple(out)
+
+
 def glr_config(
     diagnosis: GLRDiagnosis,
     actuators: tuple[Actuator, ...],
@@ -232,9 +293,9 @@ def glr_config(
     """The GLR diagnoser's configuration on the controller's nominal model and its declaration.
 
     Built from the ``diagnosis: {kind: glr}`` section (the sensors' declared grade and delay,
-    the design air, the effectiveness and trim uncertainty it holds) and the controller's own
-    knowledge (nominal aircraft, trim, actuators, floating model), never from the scenario's
-    ``mismatch``.
+    the design air, the effectiveness, derivative and trim uncertainty it holds) and the
+    controller's own knowledge (nominal aircraft, trim, actuators, floating model), never from
+    the scenario's ``mismatch``.
 
     Parameters
     ----------
@@ -290,6 +351,9 @@ def glr_config(
         float_regressor=_rows(floating_regressor(U0)),
         float_lag_s=DC8_FLOATING.tau_float_s,
         bias_sigma=() if d.bias_sigma is None else d.bias_sigma.values(),
+        uncertainty_bounds=(
+            () if d.model_uncertainty is None else uncertainty_bounds(d.model_uncertainty, ac)
+        ),
         bias_tau_s=d.bias_tau_s,
         effectiveness_uncertainty=d.effectiveness_uncertainty,
         delay_steps=steps,
