@@ -116,7 +116,10 @@ only where its signature stands out of the error's by more than β — a loss th
 the command that does not follow the state, or once the state is quiet. The constant force and
 moments a mismatched trim leaves (mass, c.g.) are not in this bound but in the filter, as bias
 states (section 1; Friedland 1969): the filter estimates them, and a fault after that is seen
-against the estimate.
+against the estimate. The same allowance is made when the kind is chosen (section 6): an
+offset or a floating gain is claimed only beyond what the stated errors could imitate — a
+floating rudder is, to first order, a change of N_v and N_r (k = 0.5 cuts them by 27 and 18 %),
+so within ±30 % on the lateral derivatives it is declared lost.
 
 5. The threshold: a false-alarm rate per flight hour
 ---------------------------------------------------
@@ -567,10 +570,12 @@ class GLRDiagnoser:
         H = np.zeros((n, N))
         H[:, :n] = np.eye(n)
         self._FgCg = np.zeros((n, kg))
+        self._rate_gusts = np.zeros((n, kg))  # the rotational gusts on P, Q, R (rows 3-5)
         if kg:
             Bg = np.array(cfg.gust_B, dtype=float)
             Cg = np.array(cfg.gust_C, dtype=float)
             self._FgCg = np.array(cfg.gust_input, dtype=float) @ Cg
+            self._rate_gusts[3:6] = Cg[3:6]
             Ac[:n, n : n + kg] = self._FgCg
             Ac[n : n + kg, n : n + kg] = Ag
             Qc[n : n + kg, n : n + kg] = Bg @ Bg.T
@@ -812,8 +817,10 @@ class GLRDiagnoser:
         n, kg = self.n, self.kg
         s = self._s
         x, xi, b = s[:n], s[n : n + kg], s[n + kg :]
-        y_hat = self.H @ s  # the air-relative state the surfaces see
-        free = self._S @ (y_hat - self._x0)  # where a free surface trails to
+        # the state relative to the air, as the aerodynamics and a free surface see it: the
+        # air data's velocities (y = x + H_g C_g ξ) and the rates less the rotational gusts
+        x_air_hat = self.H @ s - self._rate_gusts @ xi if kg else self.H @ s
+        free = self._S @ (x_air_hat - self._x0)  # where a free surface trails to
         extra = self._FgCg @ xi if kg else np.zeros(n)
         if len(self._rows_b):
             extra = extra.copy()
@@ -823,11 +830,11 @@ class GLRDiagnoser:
         s_pred[n : n + kg] = self._Phi_g @ xi
         s_pred[n + kg :] = self._Phi_b @ b
         # the signatures: regressors of the period just flown
-        phi = self._regressors(self._d_model, f, y_hat)
+        phi = self._regressors(self._d_model, f, x_air_hat)
         act = self._active
         self._M[act] = self.Phi_e_apply(self._M[act]) + self._G_in[None] * phi[act][:, None, :]
         if self.n_unc:
-            self._M_u = self.Phi_e_apply(self._M_u) + self._G_u * self._unc_regressors(y_hat)
+            self._M_u = self.Phi_e_apply(self._M_u) + self._G_u * self._unc_regressors(x_air_hat)
         K, W = self._gain()
         e = y - self.H @ s_pred
         we = W @ e
@@ -948,23 +955,12 @@ class GLRDiagnoser:
         per error) the statistic is the robust one of section 4, (√g − β)₊², β the largest
         shift the errors within their bounds can give √g.
         """
-        _, g_rob, r, theta = self._glr_both(Js, zs, scale, Ju)
-        return g_rob, r, theta
-
-    def _glr_both(
-        self,
-        Js: np.ndarray,
-        zs: np.ndarray,
-        scale: np.ndarray,
-        Ju: np.ndarray | None = None,
-    ) -> tuple[float, float, int, np.ndarray]:
-        """:meth:`_glr` with the plain statistic too: (g, g_rob, rank, θ̂)."""
         lam, V = np.linalg.eigh(Js)
         tol = RANK_TOLERANCE * max(float(np.max(scale)), 1e-300)
         keep = lam > tol
         r = int(keep.sum())
         if r == 0:
-            return 0.0, 0.0, 0, np.zeros(len(zs))
+            return 0.0, 0, np.zeros(len(zs))
         Vk = V[:, keep]
         theta = Vk @ ((Vk.T @ zs) / lam[keep])
         shift = 0.0
@@ -983,8 +979,9 @@ class GLRDiagnoser:
             # the statistic on the hypothesis' range (Js θ̂ = z on it)
             g = float(d @ Js @ d)
         g = max(g, 0.0)
-        g_rob = max(math.sqrt(g) - shift, 0.0) ** 2 if shift > 0.0 else g
-        return g, g_rob, r, theta
+        if shift > 0.0:
+            g = max(math.sqrt(g) - shift, 0.0) ** 2
+        return g, r, theta
 
     def _tests(
         self, slots: np.ndarray, Jp: np.ndarray, zp: np.ndarray, diag: np.ndarray
@@ -992,10 +989,8 @@ class GLRDiagnoser:
         """Every hypothesis of every watched surface at the onsets ``slots``; the best alarm.
 
         Also sets each surface's statistic, rank, fit and alarm rate (the smallest stated rate
-        at which it would have fired). A comparison fires when its (robust) statistic exceeds
-        its threshold; of those that fire, the best is the one of largest likelihood, the
-        plain statistic's smallest p (the change time and surface are maximum-likelihood
-        estimates; the stated model errors' allowance decides only whether to alarm).
+        at which it would have fired). With stated model errors the statistic is the robust
+        one (section 4), for the alarm and for the choice of onset and surface alike.
         """
         best: tuple[float, int, str, int, np.ndarray] | None = None
         for i in range(self.m):
@@ -1008,7 +1003,7 @@ class GLRDiagnoser:
                 ix = np.ix_(cols, cols)
                 for o in slots:
                     Ju = self._J_fu[o][cols] if self.n_unc else None
-                    g_ml, g, r, theta = self._glr_both(Jp[o][ix], zp[o][cols], diag[o][cols], Ju)
+                    g, r, theta = self._glr(Jp[o][ix], zp[o][cols], diag[o][cols], Ju)
                     if r == 0:
                         continue
                     p = chi2_logsf(g, r)
@@ -1018,22 +1013,26 @@ class GLRDiagnoser:
                         j_nu = float(Jp[o][cols[0], cols[0]])
                         std = 1.0 / math.sqrt(j_nu) if j_nu > 0 else math.inf
                         self._fit[i] = (hyp, theta, std)
-                    if g > self.thresholds[r]:
-                        p_ml = p if g_ml == g else chi2_logsf(g_ml, r)
-                        if best is None or p_ml < best[0]:
-                            best = (p_ml, i, hyp, int(o), theta)
+                    if g > self.thresholds[r] and (best is None or p < best[0]):
+                        best = (p, i, hyp, int(o), theta)
             level = math.exp(p_best) * self.n_tests_per_hour if p_best < math.inf else math.inf
             self.alarm_rate_per_hour[i] = min(self.alarm_rate_per_hour[i], level)
         return best
 
-    def _classify(self, Jp: np.ndarray, zp: np.ndarray, i: int) -> tuple[str, np.ndarray]:
+    def _classify(
+        self, Jp: np.ndarray, zp: np.ndarray, i: int, J_fu: np.ndarray | None = None
+    ) -> tuple[str, np.ndarray]:
         """The kind of surface i's fault: the physical hypothesis of largest penalised likelihood.
 
         Each kind at its physical values — a loss with ν ∈ [0, 1]; stuck, floating and
         hard-over with ν = 1 (the surface no longer obeys), b and c free, β = 1 (a run at the
         rate limit to the stop) — scored by its log-likelihood gain θᵀz − ½ θᵀJθ less one per
         free parameter (Akaike's criterion). The detection test leaves ν free; the kinds differ
-        only in what a surface that stopped obeying does instead.
+        only in what a surface that stopped obeying does instead. With stated model errors
+        (``J_fu``, section 4) an offset or floating gain counts only by what they cannot explain:
+        its gain over a lost surface, ½ t with √t = |b̂| √J_bb, becomes ½ (√t − β_b)₊², β_b the
+        largest shift the errors can give √t. A kind the errors could imitate is not claimed
+        (the surface is declared lost).
         """
         base = COLUMNS_PER_SURFACE * i
 
@@ -1052,7 +1051,13 @@ class GLRDiagnoser:
                 continue
             b = (float(zp[base + col]) - float(Jp[base, base + col])) / j11
             theta = np.array([1.0, b])
-            scored.append((gain((0, col), theta) - _EXTRA_PARAMETER, hyp, theta))
+            extra = 0.5 * j11 * b * b  # what b adds to a surface that no longer obeys: ½ t
+            if J_fu is not None and J_fu.size:
+                # robust (section 4): only what the stated model errors cannot explain counts
+                shift = float(np.abs(J_fu[base + col]) @ self._unc_bound) / math.sqrt(j11)
+                extra = 0.5 * max(math.sqrt(2.0 * extra) - shift, 0.0) ** 2
+            one = gain((0,), np.array([1.0]))
+            scored.append((one + extra - _EXTRA_PARAMETER, hyp, theta))
         for hyp, col in (("hardover+", 3), ("hardover-", 4)):
             theta = np.array([1.0, 1.0])
             scored.append((gain((0, col), theta), hyp, theta))
@@ -1083,7 +1088,8 @@ class GLRDiagnoser:
             if best is None:
                 return None
             i = best[1]
-            hyp, theta = self._classify(Jp[pending], zp[pending], i)
+            J_fu = self._J_fu[pending] if self.n_unc else None
+            hyp, theta = self._classify(Jp[pending], zp[pending], i, J_fu)
             if hyp == "loss" and float(theta[0]) <= cfg.effectiveness_uncertainty:
                 return None  # the surface acts as a healthy one within its uncertainty
             prev = self._decl_model.get(i)

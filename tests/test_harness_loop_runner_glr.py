@@ -55,6 +55,17 @@ GLR_AIR = raw_scenario(
 )
 
 
+#: The robust configuration: the diagnoser's stated model uncertainty (docs/fdi.md), never the
+#: plant's mismatch: ±30 % lateral, ±35 % longitudinal, ±15 % control derivatives in the
+#: threshold, bias states for the trim's constant force and moment.
+ROBUST = {
+    "model_uncertainty": {"lateral": 0.3, "longitudinal": 0.35, "control": 0.15},
+    "bias_sigma": {"U_fps2": 0.5, "W_fps2": 5.0, "Q_radps2": 0.2},
+    "bias_tau_s": 600.0,
+}
+LATERAL = ("CY_beta", "Cl_beta", "Cl_p", "Cl_r", "Cn_beta", "Cn_p", "Cn_r")
+
+
 def _declared(res):
     return [e for e in res.events if e["kind"] == "diagnosis_declared"]
 
@@ -207,3 +218,41 @@ def test_a_sensor_delay_that_is_not_whole_periods_is_named(tmp_path):
     with pytest.raises(InputError, match=r"diagnosis\.delay_s: 0\.01"):
         setup_build.check(sc)
     assert math.isclose(1.0 / 60.0 * 3, 0.05)
+
+
+def test_a_fault_free_flight_with_the_lateral_derivatives_x07_raises_no_alarm_when_robust():
+    """Exact plant, lateral derivatives ×0.7, moderate air, noisy sensors, no fault, 8 s.
+
+    The plain test declares a fault within 3 s (docs/fdi.md's table: 2.5 s, seed 1); with the
+    stated ±30 % lateral uncertainty in its threshold nothing is declared, and no comparison
+    comes near firing at the stated rate.
+    """
+    mm = {"derivatives": {k: {"scale": 0.7} for k in LATERAL}}
+    plain = run_scenario(scenario(GLR_AIR, faults=[], mismatch=mm, duration_s=8.0), progress=False)
+    assert _declared(plain)  # the mismatch reads as a fault to the plain test
+    sc = scenario(GLR_AIR, faults=[], mismatch=mm, duration_s=8.0, diagnosis=ROBUST)
+    res = run_scenario(sc, progress=False)
+    assert res.status == "ok" and not _declared(res)
+    cols = res.recorder.columns()
+    level = np.min([cols[f"alarm_rate_{s}_per_h"] for s in ("de", "da", "dr")], axis=0)
+    assert level[cols["t_s"] >= sc.diagnosis.warmup_s].min() > 1.0  # per hour: far from 0.01
+
+
+def test_a_floating_rudder_in_moderate_air_is_declared_on_its_surface_only_when_robust():
+    """The plant's free rudder trails the air-relative flow, as the diagnoser's model does.
+
+    Moderate air, the robust configuration: the rudder is declared within 1.5 s of the fault
+    and no other surface is declared. Its kind is a loss: a free rudder's trail is, to first
+    order, a change of N_v and N_r smaller than the stated ±30 % (controllers/residual.py,
+    section 4), so the robust classification does not claim it (still air, plain: floating,
+    the test above).
+    """
+    sc = scenario(
+        GLR_AIR,
+        faults=[{"surface": "rudder", "kind": "floating", "time_s": 3.0}],
+        diagnosis=ROBUST,
+    )
+    res = run_scenario(sc, progress=False)
+    decl = _declared(res)
+    assert decl and all(e["surface"] == "rudder" for e in decl)
+    assert 3.0 < decl[0]["time_s"] <= 4.5 and decl[0]["eta"] < 0.1

@@ -58,6 +58,7 @@ CONFIGS = {"plain": {}, "robust": ROBUST}
 KINDS = {
     "rudder loss": ({"surface": "rudder", "kind": "loss", "eta": 0.0}, {}),
     "aileron η = 0.5": ({"surface": "aileron", "kind": "loss", "eta": 0.5}, {}),
+    "aileron loss": ({"surface": "aileron", "kind": "loss", "eta": 0.0}, {}),
     "rudder stuck 0.05 rad": ({"surface": "rudder", "kind": "stuck", "position_rad": 0.05}, {}),
     "rudder floating": ({"surface": "rudder", "kind": "floating"}, {}),
     "rudder floating, still air": ({"surface": "rudder", "kind": "floating"}, STILL),
