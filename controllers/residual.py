@@ -812,14 +812,24 @@ class GLRDiagnoser:
                 delta[i] = self._decl_ramp[i]
         return delta
 
+    def air_relative(self, s: np.ndarray) -> np.ndarray:
+        """The state relative to the air of a filter state s = [x̂, ξ̂, b̂] (n,).
+
+        As the aerodynamics and a free surface see it: the air data's velocities
+        (y = x + H_g C_g ξ: U, V, W less the gusts) and the rates less the rotational gusts
+        (P − p_g, Q − q_g, R − r_g); x̂ itself is ground-relative.
+        """
+        s = np.asarray(s, dtype=float)
+        if not self.kg:
+            return self.H @ s
+        return self.H @ s - self._rate_gusts @ s[self.n : self.n + self.kg]
+
     def _filter_step(self, u: np.ndarray, y: np.ndarray) -> None:
         assert self._s is not None
         n, kg = self.n, self.kg
         s = self._s
         x, xi, b = s[:n], s[n : n + kg], s[n + kg :]
-        # the state relative to the air, as the aerodynamics and a free surface see it: the
-        # air data's velocities (y = x + H_g C_g ξ) and the rates less the rotational gusts
-        x_air_hat = self.H @ s - self._rate_gusts @ xi if kg else self.H @ s
+        x_air_hat = self.air_relative(s)
         free = self._S @ (x_air_hat - self._x0)  # where a free surface trails to
         extra = self._FgCg @ xi if kg else np.zeros(n)
         if len(self._rows_b):

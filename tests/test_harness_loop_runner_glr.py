@@ -256,3 +256,28 @@ def test_a_floating_rudder_in_moderate_air_is_declared_on_its_surface_only_when_
     decl = _declared(res)
     assert decl and all(e["surface"] == "rudder" for e in decl)
     assert 3.0 < decl[0]["time_s"] <= 4.5 and decl[0]["eta"] < 0.1
+    assert decl[0]["fault"] == "loss"  # the floating gain is within what the errors imitate
+
+
+@pytest.mark.parametrize(
+    ("diagnosis", "field"),
+    [
+        ({"model_uncertainty": {"lateral": 1.5}}, "diagnosis.model_uncertainty.lateral"),
+        ({"model_uncertainty": {"yaw": 0.3}}, "diagnosis.model_uncertainty.yaw"),
+        ({"bias_sigma": {"W_fps": 5.0}}, "diagnosis.bias_sigma.W_fps"),  # a state, not a rate
+        ({"bias_sigma": {"Q_radps2": -0.1}}, "diagnosis.bias_sigma.Q_radps2"),
+    ],
+)
+def test_bad_model_uncertainty_is_one_line_naming_the_field_exit_2(
+    tmp_path, capsys, diagnosis, field
+):
+    import yaml
+
+    from ftcsim.harness.cli.main import main
+
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(raw_scenario(GLR_SHORT, diagnosis=diagnosis)))
+    assert main(["run", str(path), "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and field in err, err
+    assert not (tmp_path / "out").exists()

@@ -79,3 +79,63 @@ def test_the_glr_diagnoser_floats_a_free_surface_as_the_plant_does():
             ) / (2 * h)
             assert S[i, j] == pytest.approx(slope, rel=1e-6, abs=1e-12), (surface, j)
     assert S[2, 5] < 0.0 and S[0, 4] < 0.0  # the trail terms r l_v/U and q l_h/U are there
+
+
+def test_the_stated_derivative_uncertainty_bounds_each_aerodynamic_and_control_entry():
+    """±fraction × |nominal|: lateral on V, P, R rows and columns, longitudinal on U, W, Q,
+    control on B at trim (source n + surface); a zero fraction states nothing."""
+    from ftcsim.harness.scenario.diagnosis import ModelUncertainty
+    from ftcsim.harness.setup.diagnoser import uncertainty_bounds
+
+    A_aero = -F_WIND
+    B0 = np.asarray(AC.sdc_model("consistent").B(X_TRIM), dtype=float)
+    got = {(r, c): b for r, c, b in uncertainty_bounds(ModelUncertainty(lateral=0.3), AC)}
+    assert got and all(r in (1, 3, 5) and c in (1, 3, 5) for r, c in got)
+    assert got[(5, 1)] == pytest.approx(0.3 * abs(A_aero[5, 1]))  # N'_v
+    assert got[(3, 3)] == pytest.approx(0.3 * abs(A_aero[3, 3]))  # L'_p
+    assert len(got) == np.count_nonzero(A_aero[np.ix_((1, 3, 5), (1, 3, 5))])
+    lon = {(r, c): b for r, c, b in uncertainty_bounds(ModelUncertainty(longitudinal=0.2), AC)}
+    assert lon and all(r in (0, 2, 4) and c in (0, 2, 4) for r, c in lon)
+    assert lon[(4, 2)] == pytest.approx(0.2 * abs(A_aero[4, 2]))  # M_w
+    ctl = {(r, c): b for r, c, b in uncertainty_bounds(ModelUncertainty(control=0.15), AC)}
+    assert ctl[(5, 8 + 2)] == pytest.approx(0.15 * abs(B0[5, 2]))  # N'_δr
+    assert ctl[(2, 8 + 0)] == pytest.approx(0.15 * abs(B0[2, 0]))  # Z_δe
+    assert len(ctl) == np.count_nonzero(B0)
+    assert uncertainty_bounds(ModelUncertainty(), AC) == ()
+
+
+def test_bias_states_sit_on_the_stated_rows_only():
+    from ftcsim.controllers.residual import GLRDiagnoser
+    from ftcsim.harness.scenario.actuators import TRANSPORT_ACTUATORS
+    from ftcsim.harness.scenario.diagnosis import GLRDiagnosis
+    from ftcsim.harness.setup.diagnoser import glr_config
+
+    acts = tuple(TRANSPORT_ACTUATORS[s] for s in ("elevator", "aileron", "rudder"))
+    d = GLRDiagnosis(kind="glr", bias_sigma={"W_fps2": 5.0, "Q_radps2": 0.2})
+    cfg = glr_config(d, acts, AC, 1.0 / 60.0, 2)
+    assert cfg.bias_sigma == (0.0, 0.0, 5.0, 0.0, 0.2, 0.0, 0.0, 0.0)
+    diag = GLRDiagnoser(AC.sdc_model("consistent"), cfg, 1.0 / 60.0)
+    assert diag._rows_b.tolist() == [2, 4]
+
+
+def test_the_glr_diagnoser_reads_the_flow_relative_to_the_air():
+    """Velocities less the gusts, rates less the rotational gusts, as the plant's aerodynamics
+    and free surfaces see them (x̂ is ground-relative)."""
+    from ftcsim.controllers.residual import GLRDiagnoser
+    from ftcsim.harness.scenario.actuators import TRANSPORT_ACTUATORS
+    from ftcsim.harness.scenario.diagnosis import GLRDiagnosis
+    from ftcsim.harness.setup.diagnoser import glr_config
+
+    acts = tuple(TRANSPORT_ACTUATORS[s] for s in ("elevator", "aileron", "rudder"))
+    d = GLRDiagnosis(kind="glr", design_turbulence={"severity": "moderate"})
+    cfg = glr_config(d, acts, AC, 1.0 / 60.0, 2)
+    diag = GLRDiagnoser(AC.sdc_model("consistent"), cfg, 1.0 / 60.0)
+    rng = np.random.default_rng(3)
+    s = np.zeros(diag.N)
+    s[:8] = X_TRIM + rng.standard_normal(8)
+    s[8 : 8 + diag.kg] = rng.standard_normal(diag.kg)
+    gust = np.array(cfg.gust_C) @ s[8 : 8 + diag.kg]  # u, v, w, p, q, r gusts
+    x_air = diag.air_relative(s)
+    np.testing.assert_allclose(x_air[:6], s[:6] - gust, rtol=1e-12, atol=1e-12)
+    np.testing.assert_array_equal(x_air[6:], s[6:8])
+    assert np.all(np.abs(gust[3:]) > 0)  # the rates' gusts are there to subtract
