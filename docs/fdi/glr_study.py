@@ -1,8 +1,9 @@
 """Measurements of the GLR residual test (``diagnosis: {kind: glr}``) for docs/fdi.md.
 
-``python3 docs/fdi/glr_study.py [--seeds N] [--config plain|robust]`` flies
-``scenarios/fdi/glr/rudder-loss.yaml`` (exact plant, the fdi sensors' noise, 30 s, the filter
-designed for moderate air) and prints:
+``PYTHONPATH=. python3 docs/fdi/glr_study.py [--only PART] [--seeds N] [--config plain|robust]
+[--mismatch SET]`` (from a checkout: a script run by its path imports the checkout's code only
+with ``PYTHONPATH``) flies ``scenarios/fdi/glr/rudder-loss.yaml`` (exact plant, the fdi
+sensors' noise, 30 s, the filter designed for moderate air) and prints:
 
 1. *Kinds*: each fault at 10 s (moderate air; the floating rudder and the hard-overs also in
    still air, hard-overs flown 14 s since the aircraft departs), its declarations.
@@ -12,6 +13,9 @@ designed for moderate air) and prints:
    (Garwood: χ²₀.₉₅(2n + 2) / 2T). The recorded alarm level gives every stated rate λ at once:
    the evaluations (every 0.25 s) at which a test would have fired at λ, against the union
    bound's λ T.
+3. *Floating*: the floating rudder in moderate air over ``--seeds`` seeds.
+4. *Limits*: smaller losses (nominal plant), and fault-free flights with the lateral derivatives
+   ×0.5 and ×1.6, beyond a stated ±30 %.
 
 ``--config robust`` adds the diagnoser's stated model uncertainty (:data:`ROBUST`: the
 derivative fractions its threshold allows for, the control derivatives' among them, and bias
@@ -109,7 +113,7 @@ def _levels(sc, res) -> np.ndarray:
 def kinds(config: str, mismatch: str | None = None) -> None:
     """The table of each fault kind's declarations (on a mismatch set's plant if named).
 
-    The delay is from the fault to the first declaration of its surface and kind.
+    The delay is from the fault to the first declaration of its surface and kind after it.
     """
     print(
         "| fault (at 10 s) | status | delay to the right declaration (s) "
@@ -127,10 +131,45 @@ def kinds(config: str, mismatch: str | None = None) -> None:
         right = [
             e["time_s"] - 10.0
             for e in decl
-            if e["surface"] == fault["surface"] and e["fault"] == fault["kind"]
+            if e["surface"] == fault["surface"]
+            and e["fault"] == fault["kind"]
+            and e["time_s"] > 10.0
         ]
         delay = f"{right[0]:.2f}" if right else "missed"
         print(f"| {name} | {res.status} | {delay} | {text or '—'} |", flush=True)
+
+
+def _listed(decl) -> str:
+    return "; ".join(f"{e['time_s']:.2f} {e['surface']} {e['fault']}" for e in decl) or "—"
+
+
+def floating(seeds: int, config: str) -> None:
+    """The floating rudder in moderate air over turbulence seeds: its declarations."""
+    print("| seed | status | declarations: time (s), surface, kind |")
+    print("|---|---|---|")
+    for seed in range(1, seeds + 1):
+        over = {"faults": [{"surface": "rudder", "kind": "floating", "time_s": 10.0}],
+                "mismatch": {"seed": seed}}  # fmt: skip
+        _, res, decl = fly(over, config)
+        print(f"| {seed} | {res.status} | {_listed(decl)} |", flush=True)
+
+
+def limits(config: str) -> None:
+    """Smaller losses at 10 s (nominal plant), and fault-free flights beyond ±30 % lateral."""
+    print("| case | status | delay to the right declaration (s) | declarations |")
+    print("|---|---|---|---|")
+    for surf, eta in (("rudder", 0.5), ("rudder", 0.25), ("aileron", 0.25), ("elevator", 0.5)):
+        fault = {"surface": surf, "kind": "loss", "eta": eta, "time_s": 10.0}
+        _, res, decl = fly({"faults": [fault]}, config)
+        right = [e["time_s"] - 10.0 for e in decl if e["surface"] == surf and e["time_s"] > 10.0]
+        delay = f"{right[0]:.2f}" if right else "missed"
+        print(f"| {surf} η = {eta} | {res.status} | {delay} | {_listed(decl)} |", flush=True)
+    for scale in (0.5, 1.6):
+        for seed in (1, 2):
+            mm = {"derivatives": {k: {"scale": scale} for k in LATERAL}, "seed": seed}
+            _, res, decl = fly({"faults": [], "mismatch": mm}, config)
+            name = f"lateral ×{scale}, fault-free, seed {seed}"
+            print(f"| {name} | {res.status} | — | {_listed(decl)} |", flush=True)
 
 
 def false_alarms(seeds: int, config: str) -> None:
@@ -165,7 +204,7 @@ def main() -> None:
     """Print the tables (``--only`` one of them)."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, default=4)
-    ap.add_argument("--only", choices=("kinds", "false-alarms"))
+    ap.add_argument("--only", choices=("kinds", "false-alarms", "floating", "limits"))
     ap.add_argument("--config", choices=tuple(CONFIGS), default="plain")
     ap.add_argument("--mismatch", choices=tuple(MISMATCH), help="kinds on this plant")
     args = ap.parse_args()
@@ -173,6 +212,10 @@ def main() -> None:
         kinds(args.config, args.mismatch)
     if args.only in (None, "false-alarms"):
         false_alarms(args.seeds, args.config)
+    if args.only in (None, "floating"):
+        floating(args.seeds, args.config)
+    if args.only in (None, "limits"):
+        limits(args.config)
 
 
 if __name__ == "__main__":
