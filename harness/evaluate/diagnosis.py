@@ -7,16 +7,24 @@ position and a hard-over's stop are the true positions).
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, fields
 
+import numpy as np
+
 from ftcsim.harness.evaluate.results import (
+    ROC_RATES_PER_H,
     DeclarationScore,
     DiagnosisScores,
     FirstDeclarationScore,
+    RateOutcome,
+    RocScores,
+    roc_rate_key,
 )
-from ftcsim.harness.scenario.faults import HardoverFault, StuckFault, SurfaceFault
+from ftcsim.harness.scenario.faults import SURFACES, HardoverFault, StuckFault, SurfaceFault
+from ftcsim.harness.scenario.record import GLR_COLUMNS
 
-__all__ = ["diagnosis_metrics"]
+__all__ = ["diagnosis_metrics", "roc_metrics"]
 
 
 @dataclass(frozen=True)
@@ -123,4 +131,105 @@ def diagnosis_metrics(
         faults=len(struck),
         first=first,
         final=final,
+    )
+
+
+def _first_fault_s(events: list[dict], faults: tuple[SurfaceFault, ...]) -> float | None:
+    """When the first surface fault that changes anything (η < 1) struck (None: none did)."""
+    of_surface = {f.surface: f for f in faults}
+    times = [
+        e["time_s"]
+        for e in events
+        if e["kind"] == "fault_injected"
+        and e.get("surface") in of_surface
+        and of_surface[e["surface"]].effectiveness < 1.0
+    ]
+    return min(times) if times else None
+
+
+def roc_metrics(
+    cols: Mapping[str, np.ndarray],
+    events: list[dict],
+    faults: tuple[SurfaceFault, ...],
+    stated_per_h: float,
+    warmup_s: float,
+    stride: int,
+) -> RocScores:
+    """The GLR run's first alarm at each stated rate, from its recorded alarm level.
+
+    The level (``alarm_rate_<surface>_per_h``, :data:`~ftcsim.harness.scenario.record.GLR_COLUMNS`)
+    is, at each evaluation, the smallest stated rate λ at which one of the surface's tests
+    exceeds its threshold (the test fires at λ exactly when the level is below λ); it holds
+    until the next evaluation, and is infinite in the warm-up and while an alarm is isolated.
+    Until the test set for λ fires it decides nothing, so the run at λ is this run up to then:
+    for every λ at or above the run's own rate its first alarm is the first recorded level
+    below λ, with no run at λ. Below the run's own rate the record after its own first alarm is
+    not the other run's: those rates are None.
+
+    Parameters
+    ----------
+    cols : mapping
+        The recorder's columns (``t_s`` and the GLR columns).
+    events : list of dict
+        The run's events (``fault_injected``).
+    faults : tuple of SurfaceFault
+        The scenario's surface faults (a loss with η = 1 is no fault).
+    stated_per_h : float
+        The run's own stated rate (``diagnosis.false_alarms_per_hour``).
+    warmup_s : float
+        The diagnoser's warm-up (no test before it).
+    stride : int
+        Control samples between evaluations (``stride_s`` × the control rate): the test
+        evaluates at samples ``stride``, ``2 stride``, …
+
+    Returns
+    -------
+    RocScores
+    """
+    t = np.asarray(cols["t_s"], dtype=float)
+    levels = np.column_stack([np.asarray(cols[c], dtype=float) for c in GLR_COLUMNS])
+    level = np.min(levels, axis=1) if len(t) else np.zeros(0)
+    level = np.where(np.isnan(level), np.inf, level)  # rows before the first estimate
+    t0 = float(t[0]) if len(t) else 0.0
+    watched_from = t0 + warmup_s
+    t_end = float(t[-1]) if len(t) else t0
+    t_fault = _first_fault_s(events, faults)
+    # an evaluation's level is held for the samples that follow it: count each evaluation once
+    fresh = np.zeros(len(level), dtype=bool)
+    fresh[stride::stride] = True
+
+    def first_below(rate: float) -> int | None:
+        hit = np.flatnonzero(fresh & (level < rate))
+        return int(hit[0]) if len(hit) else None
+
+    own = first_below(stated_per_h)
+    own_s = None if own is None else float(t[own])
+    free_end = min(x for x in (t_fault, own_s, t_end) if x is not None)
+    rates: dict[str, RateOutcome | None] = {}
+    for rate in ROC_RATES_PER_H:
+        key = roc_rate_key(rate)
+        if rate < stated_per_h * (1.0 - 1e-12):
+            rates[key] = None
+            continue
+        k = first_below(rate)
+        t_alarm = None if k is None else float(t[k])
+        false = t_alarm is not None and (t_fault is None or t_alarm < t_fault)
+        delay = None if t_alarm is None or false or t_fault is None else t_alarm - t_fault
+        surface = None if k is None else SURFACES[int(np.argmin(levels[k]))]
+        risk_end = min(x for x in (t_alarm, t_fault, t_end) if x is not None)
+        free = (t < free_end) & fresh & (level < rate)
+        rates[key] = RateOutcome(
+            first_alarm_s=t_alarm,
+            alarm_surface=surface,
+            false_alarm=bool(false),
+            delay_s=delay,
+            at_risk_s=max(0.0, risk_end - watched_from),
+            exceedances=int(np.count_nonzero(free)),
+        )
+    return RocScores(
+        stated_per_h=float(stated_per_h),
+        watched_from_s=watched_from,
+        fault_s=t_fault,
+        own_alarm_s=own_s,
+        rates=rates,
     )

@@ -15,7 +15,7 @@ import numpy as np
 
 from ftcsim.aircraft.dc8 import OUTPUT_NAMES
 from ftcsim.controllers.schedule import nearest_step, step_index
-from ftcsim.harness.evaluate.diagnosis import diagnosis_metrics
+from ftcsim.harness.evaluate.diagnosis import diagnosis_metrics, roc_metrics
 from ftcsim.harness.evaluate.results import (
     PEAK_SIGNALS,
     RECORDED_SIGNALS,
@@ -27,6 +27,7 @@ from ftcsim.harness.evaluate.results import (
     PerOutput,
     PerSurface,
     PostFault,
+    RocScores,
     RunMetrics,
     SteadyError,
     Verdict,
@@ -181,6 +182,7 @@ def evaluate_run(result: RunResult) -> RunMetrics:
         accommodation=_accommodation(result.events),
         judgement=_verdict(result, rows),
         diagnosis=_diagnosis(result),
+        roc=_roc(result, cols),
         margins=_margins(result),
     )
 
@@ -199,6 +201,18 @@ def _diagnosis(result: RunResult) -> DiagnosisScores | None:
         name: a.position_limit_rad for name, a in zip(SURFACES, sc.actuator_list(), strict=True)
     }
     return diagnosis_metrics(result.events, sc.surface_faults(), limits)
+
+
+def _roc(result: RunResult, cols: dict[str, np.ndarray]) -> RocScores | None:
+    """The GLR test's first alarm at every stated rate, from its alarm level (None otherwise)."""
+    sc = result.scenario
+    d = sc.diagnosis
+    if d.kind != "glr":
+        return None
+    stride = max(1, round(d.stride_s * sc.controller.rate_hz))  # as the diagnoser counts it
+    return roc_metrics(
+        cols, result.events, sc.surface_faults(), d.false_alarms_per_hour, d.warmup_s, stride
+    )
 
 
 def judge(result: RunResult, criteria: Criteria | None = None) -> Verdict:

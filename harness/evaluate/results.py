@@ -48,6 +48,10 @@ __all__ = [
     "DeclarationScore",
     "FirstDeclarationScore",
     "DiagnosisScores",
+    "RateOutcome",
+    "RocScores",
+    "ROC_RATES_PER_H",
+    "roc_rate_key",
     "PointMargins",
     "RunMargins",
     "RunMetrics",
@@ -337,6 +341,55 @@ class DiagnosisScores:
     final: DeclarationScore
 
 
+#: The stated false-alarm rates (per flight hour) at which a GLR run's ROC is read (``roc.rates``).
+ROC_RATES_PER_H: tuple[float, ...] = (1e-3, 1e-2, 1e-1, 1.0, 10.0, 100.0, 1000.0)
+
+
+def roc_rate_key(rate_per_h: float) -> str:
+    """The ``roc.rates`` key of a stated rate: ``at_0p01_per_h``, ``at_100_per_h``."""
+    return "at_" + f"{rate_per_h:g}".replace(".", "p") + "_per_h"
+
+
+@dataclass(frozen=True)
+class RateOutcome:
+    """What the GLR test set for one stated rate λ would have done, read from the alarm level.
+
+    A run at λ is the recorded run until its first alarm (the threshold decides nothing before):
+    its first alarm is the first evaluation whose recorded level (the smallest stated rate at
+    which a test would have fired) is below λ. ``false_alarm``: that alarm came before the first
+    surface fault (or the run had none); ``delay_s``: the alarm's time after the fault (None: no
+    alarm after it, or a false alarm first); ``alarm_surface``: the surface of the most
+    significant test at the alarm (the isolation that follows may name another);
+    ``at_risk_s``: the fault-free time watched until the alarm, the fault or the end;
+    ``exceedances``: evaluations below λ in the fault-free part before the run's own first
+    alarm (the union bound's comparisons, at most λ × the time on average).
+    """
+
+    first_alarm_s: float | None
+    alarm_surface: str | None
+    false_alarm: bool
+    delay_s: float | None
+    at_risk_s: float
+    exceedances: int
+
+
+@dataclass(frozen=True)
+class RocScores:
+    """The GLR run's alarms at every stated rate of :data:`ROC_RATES_PER_H` (``roc``).
+
+    ``stated_per_h`` is the run's own rate λ0: rates below it are None (after the run's first
+    alarm, at λ0, the record is no longer what a run at a smaller rate would have flown).
+    ``fault_s`` is the first surface fault's injection (None: fault-free); ``watched_from_s`` the
+    end of the warm-up; ``own_alarm_s`` the run's first alarm at λ0.
+    """
+
+    stated_per_h: float
+    watched_from_s: float
+    fault_s: float | None
+    own_alarm_s: float | None
+    rates: dict[str, RateOutcome | None]
+
+
 @dataclass(frozen=True)
 class PointMargins:
     """The least linear margins of the laws a run flies at one point, on its plant's linearisation.
@@ -391,7 +444,8 @@ class RunMetrics:
 
     The steady-state fields, ``peaks``, ``extrema``, ``samples`` and ``accommodation`` are None for
     a run that recorded no finite row; ``post_fault`` for a run without a fault; ``diagnosis``
-    without the estimator; ``margins`` unless the scenario asks for them (``output.margins``).
+    without the estimator; ``roc`` without the GLR diagnoser; ``margins`` unless the scenario asks
+    for them (``output.margins``).
     """
 
     scenario: str
@@ -413,6 +467,7 @@ class RunMetrics:
     accommodation: AccommodationTimes | None = field(default=None, metadata=_OMIT)
     judgement: Verdict | None = field(default=None, metadata={**_OMIT, **_FLAT})
     diagnosis: DiagnosisScores | None = field(default=None, metadata=_OMIT)
+    roc: RocScores | None = field(default=None, metadata=_OMIT)
     margins: RunMargins | None = field(default=None, metadata=_OMIT)
 
     @property
@@ -480,6 +535,8 @@ def _keys_of(path: str, sc: Scenario) -> tuple[str, ...] | None:
         return RECORDED_SIGNALS
     if path == "handling.surfaces":
         return SURFACES
+    if path == "roc.rates":
+        return tuple(roc_rate_key(r) for r in ROC_RATES_PER_H)
     if path == "handling.recovered.trends":
         return _trend_keys(sc)
     return None
@@ -505,6 +562,8 @@ def _present(cls: type, name: str, sc: Scenario) -> bool:
         return bool(sc.faults)
     if cls is RunMetrics and name == "diagnosis":
         return sc.diagnosis.kind in MEASURED_DIAGNOSIS_KINDS
+    if cls is RunMetrics and name == "roc":
+        return sc.diagnosis.kind == "glr"
     if cls is RunMetrics and name == "margins":
         return sc.output.margins
     if cls is RunMargins and name == "recovered":
