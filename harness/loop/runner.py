@@ -44,13 +44,20 @@ from ftcsim.aircraft import dc8
 from ftcsim.aircraft.dc8 import OUTPUT_NAMES
 from ftcsim.controllers.errors import ControllerError
 from ftcsim.controllers.law import PHASES, ControlLaw, Diagnosis
+from ftcsim.controllers.residual import GLRDiagnoser
 from ftcsim.controllers.schedule import step_index
 from ftcsim.harness.loop.estimates import EstimateHistory, declaration_event
 from ftcsim.harness.loop.recorder import Recorder
 from ftcsim.harness.plants.base import Plant, PlantError
 from ftcsim.harness.runtime.interrupts import check as check_interrupt
 from ftcsim.harness.scenario import ENVELOPE_BOUND_OF, Scenario
-from ftcsim.harness.scenario.faults import EngineOutFault, HardoverFault, StuckFault, SurfaceFault
+from ftcsim.harness.scenario.faults import (
+    SURFACES,
+    EngineOutFault,
+    HardoverFault,
+    StuckFault,
+    SurfaceFault,
+)
 from ftcsim.harness.setup import RunSetup, prepare
 
 __all__ = [
@@ -365,6 +372,8 @@ class _Flight:
         self.x_trim = setup.x_trim
         # with a diagnoser the law learns of faults only from it, i.e. from the measurements
         self.diagnoser = setup.new_diagnoser()
+        # the controller's active excitation: read from the diagnoser's statistics (None: off)
+        self.exciter = setup.new_exciter()
         self.estimates = EstimateHistory(sc.control_steps + 1)
         self.faults = _FaultSchedule(sc.all_faults(), sc.plant.dt_s, sc.substeps)
         self.actuators = setup.actuators
@@ -465,6 +474,8 @@ class _Flight:
             u = control(t, x, z)
             G = law.G  # an open-loop input has no gain (None)
             u = _checked_output(t, u, G, law.phase)
+            if self.exciter is not None:  # a doublet on a suspected surface, added to the command
+                u = self._excite(t, u)
             append(t, v, u, z, G, law.phase)
             ul = u.tolist()
             if not math.isfinite(sum(ul)):  # NaN or inf in any command
@@ -498,6 +509,29 @@ class _Flight:
             diagnosis = replace(diagnosis, disturbance=None)
         self.law.notify_diagnosis(t, diagnosis)
         self.events.append(declaration_event(decl))
+
+    def _excite(self, t: float, u: np.ndarray) -> np.ndarray:
+        """The law's command plus the excitation, from the diagnoser's own alarm levels.
+
+        A doublet's start is an ``excitation`` event (its surface and the level that began it).
+        """
+        exciter, diag = self.exciter, self.diagnoser
+        assert exciter is not None and isinstance(diag, GLRDiagnoser)
+        started = len(exciter.doublets)
+        extra = exciter.command(t, diag.alarm_rate_per_hour, frozenset(diag.declared))
+        if len(exciter.doublets) > started:
+            d = exciter.doublets[-1]
+            self.events.append(
+                {
+                    "time_s": d.time_s,
+                    "kind": "excitation",
+                    "surface": SURFACES[d.surface],
+                    "alarm_rate_per_h": d.alarm_rate_per_hour,
+                    "amplitude_rad": exciter.config.amplitude_rad,
+                    "width_s": exciter.config.width_s,
+                }
+            )
+        return u + extra
 
     def _advance_observed(self, cmd: list[float], n_sub: int) -> None:
         """One control period step by step, the instruments observing each step but the last.

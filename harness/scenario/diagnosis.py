@@ -145,6 +145,33 @@ class EstimatorDiagnosis(StrictModel):
     redeclare_dwell_s: Annotated[float, Field(ge=0.0, le=600.0)] = 0.0
 
 
+class ActiveExcitation(StrictModel):
+    """A doublet the controller adds on a surface its GLR test suspects (off unless given).
+
+    :mod:`ftcsim.controllers.excitation`: when the undeclared surface with the lowest alarm level
+    (the smallest stated rate at which one of its tests would fire) is at or below
+    ``trigger_alarms_per_hour``, a doublet of ``amplitude_rad`` (each half ``width_s``) is added
+    to its command, at most one every ``dwell_s``. It reads the diagnoser's statistics only.
+    Defaults, measured in docs/fdi.md "Active excitation": the trigger 1000 per hour (a χ²₁ or χ²₂
+    statistic at 35–39 % of its threshold at 0.01 per hour); 0.02 rad (1.15°); halves of
+    1 s (the doublet fills one 2 s GLR window); one doublet per 5 s at most.
+    """
+
+    trigger_alarms_per_hour: Annotated[float, Field(gt=0.0, le=3.6e6)] = 1000.0
+    amplitude_rad: Annotated[float, Field(gt=0.0, le=0.1)] = 0.02
+    width_s: Annotated[float, Field(gt=0.0, le=5.0)] = 1.0
+    dwell_s: Annotated[float, Field(gt=0.0, le=600.0)] = 5.0
+
+    @model_validator(mode="after")
+    def _dwell_covers_the_doublet(self) -> Self:
+        if self.dwell_s < 2.0 * self.width_s:
+            raise ValueError(
+                f"dwell_s = {self.dwell_s!r} is shorter than the doublet (2 width_s = "
+                f"{2.0 * self.width_s!r})"
+            )
+        return self
+
+
 class GLRDiagnosis(StrictModel):
     """A residual test with a stated false-alarm rate (:mod:`ftcsim.controllers.residual`).
 
@@ -174,11 +201,19 @@ class GLRDiagnosis(StrictModel):
     eta_change: Annotated[float, Field(gt=0.0, lt=1.0)] = 0.2
     bias_sigma: StateVectorSection | None = None
     bias_tau_s: Annotated[float, Field(gt=0.0, le=1e4)] = 60.0
+    excitation: ActiveExcitation | None = None
 
     @model_validator(mode="after")
     def _stride_in_window(self) -> Self:
         if self.stride_s > self.window_s:
             raise ValueError(f"stride_s = {self.stride_s!r} exceeds window_s = {self.window_s!r}")
+        ex = self.excitation
+        if ex is not None and not ex.trigger_alarms_per_hour > self.false_alarms_per_hour:
+            raise ValueError(
+                f"excitation.trigger_alarms_per_hour = {ex.trigger_alarms_per_hour!r} is not "
+                f"above false_alarms_per_hour = {self.false_alarms_per_hour!r} (a suspicion "
+                "comes before the alarm)"
+            )
         return self
 
 

@@ -40,6 +40,7 @@ from ftcsim.aircraft.perturbed import (
 from ftcsim.aircraft.sdc import SDCModel
 from ftcsim.controllers.accommodation import Accommodation, AccommodationConfig
 from ftcsim.controllers.diagnosis import DiagnosisConfig, SurfaceDiagnoser
+from ftcsim.controllers.excitation import ActiveExcitation, ExcitationConfig
 from ftcsim.controllers.integral import IntegralLaw
 from ftcsim.controllers.law import ControlLaw, LawContext
 from ftcsim.controllers.residual import GLRDiagnoser, ResidualConfig
@@ -167,6 +168,22 @@ class RunSetup:
         if isinstance(self.diagnoser, ResidualConfig):
             return GLRDiagnoser(self.model, self.diagnoser, self.scenario.control_period_s)
         return SurfaceDiagnoser(self.model, self.diagnoser, self.scenario.control_period_s)
+
+    def new_exciter(self) -> ActiveExcitation | None:
+        """The controller's active excitation (None unless ``diagnosis.excitation`` is given).
+
+        Built from the diagnosis section alone; it reads the GLR diagnoser's statistics only.
+        """
+        ex = getattr(self.scenario.diagnosis, "excitation", None)
+        if ex is None:
+            return None
+        cfg = ExcitationConfig(
+            trigger_alarms_per_hour=ex.trigger_alarms_per_hour,
+            amplitude_rad=ex.amplitude_rad,
+            width_s=ex.width_s,
+            dwell_s=ex.dwell_s,
+        )
+        return ActiveExcitation(cfg, len(self.scenario.actuator_list()))
 
     def new_sensors(self) -> SensorLayer | MeasurementChain | None:
         """The sensors between the plant and the controller (None: it measures the true state).
