@@ -1,0 +1,179 @@
+"""Active excitation (``diagnosis.excitation``): detection delay against its cost, for docs/fdi.md.
+
+``python3 docs/fdi/excitation.py [--seeds N]`` flies the GLR ROC campaigns' base
+(scenarios/campaigns/base/glr-quiet.yaml: exact plant, no manoeuvre, fault at 10 s, 25 s, the test
+set for 0.001 per hour) with and without the excitation (its defaults), on the same turbulence and
+noise seeds 1..N, and prints per case:
+
+- the first declaration's delay after the fault (at the run's stated rate) and on which surface;
+- the doublets flown per run;
+- the cost J from the fault on (``post_fault.cost_J``; a fault-free case carries a no-op loss,
+  η = 1 at 10 s, so that J is taken over the same span);
+- passenger comfort at the c.g. over t ≥ 10 s: the normal and lateral load factor increments
+  Δn_z = n_z − 1 and n_y, from the plant's own specific force at the c.g. at each control
+  sample (:meth:`~ftcsim.harness.plants.base.Plant.accelerations`, what its accelerometers
+  read before any instrument: n_y = f_y/g, n_z = −f_z/g), their peak |·| and RMS with and
+  without the excitation, and the peak and RMS of the difference between the two runs on the
+  same seed (the excitation's own increment, the accommodation's change included).
+
+Every run is one process after the other (one core).
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from ftcsim.harness.evaluate.metrics import compute_metrics
+from ftcsim.harness.loop.runner import run_scenario
+from ftcsim.harness.plants.native import NativePlant
+from ftcsim.harness.scenario import parse_scenario
+
+ROOT = Path(__file__).resolve().parents[2]
+BASE = ROOT / "scenarios" / "campaigns" / "base" / "glr-quiet.yaml"
+T_FAULT_S = 10.0
+NO_FAULT = {"surface": "rudder", "kind": "loss", "eta": 1.0, "time_s": T_FAULT_S}
+CASES: dict[str, tuple[dict, str]] = {
+    "aileron loss, light air": (
+        {"surface": "aileron", "kind": "loss", "eta": 0.0, "time_s": T_FAULT_S},
+        "light",
+    ),
+    "aileron η = 0.5, light air": (
+        {"surface": "aileron", "kind": "loss", "eta": 0.5, "time_s": T_FAULT_S},
+        "light",
+    ),
+    "rudder loss, light air": (
+        {"surface": "rudder", "kind": "loss", "eta": 0.0, "time_s": T_FAULT_S},
+        "light",
+    ),
+    "fault-free, light air": (NO_FAULT, "light"),
+    "fault-free, moderate air": (NO_FAULT, "moderate"),
+}
+
+
+def fly(fault: dict, severity: str, seed: int, excite: bool):
+    """One run of the base: (result, metrics, [f_x, f_y, f_z, g] at each control sample)."""
+    raw = yaml.safe_load(BASE.read_text())
+    raw = copy.deepcopy(raw)
+    raw["faults"] = [dict(fault)]
+    raw["mismatch"]["turbulence"] = {"severity": severity}
+    raw["mismatch"]["seed"] = seed
+    if excite:
+        raw["diagnosis"]["excitation"] = {}
+    seen: list[list[float]] = []
+    sample = NativePlant.sample
+
+    def sample_and_feel(self):  # the plant's specific force at each control sample
+        seen.append([*self.accelerations()[:3], self._aircraft.g_fps2])
+        return sample(self)
+
+    NativePlant.sample = sample_and_feel  # type: ignore[method-assign]
+    try:
+        res = run_scenario(parse_scenario(raw), progress=False)
+    finally:
+        NativePlant.sample = sample  # type: ignore[method-assign]
+    return res, compute_metrics(res), np.array(seen)
+
+
+def comfort(res, felt: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(t, Δn_z, n_y) at the c.g. at each recorded sample (the plant's specific force)."""
+    t = res.recorder.columns()["t_s"]
+    f = felt[: len(t)]
+    g = f[:, 3]
+    return t, -f[:, 2] / g - 1.0, f[:, 1] / g
+
+
+def _rms(x: np.ndarray) -> float:
+    return float(np.sqrt(np.mean(x**2)))
+
+
+def _delay(res) -> tuple[float | None, str]:
+    decl = [e for e in res.events if e["kind"] == "diagnosis_declared"]
+    if not decl:
+        return None, "—"
+    return decl[0]["time_s"] - T_FAULT_S, f"{decl[0]['surface']} {decl[0]['fault']}"
+
+
+def _fmt(xs: list[float | None], n: int) -> str:
+    got = [x for x in xs if x is not None]
+    if not got:
+        return f"0/{n}"
+    return f"{len(got)}/{n}: {np.mean(got):.2f} [{min(got):.2f}, {max(got):.2f}]"
+
+
+def main() -> None:
+    """Print the table (markdown)."""
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seeds", type=int, default=4)
+    args = ap.parse_args()
+    seeds = range(1, args.seeds + 1)
+    print(
+        "| case | excitation | declared: delay (s), mean [min, max] | first declared | "
+        "doublets per run | J (mean) | peak / RMS |Δn_z| (g) | peak / RMS |n_y| (g) | "
+        "on − off: peak / RMS Δn_z (g) | on − off: peak / RMS n_y (g) |"
+    )
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    flown: list[str] = []
+    for name, (fault, severity) in CASES.items():
+        rows: dict[bool, dict] = {}
+        series: dict[bool, list] = {False: [], True: []}
+        for excite in (False, True):
+            delays, kinds, doublets, J = [], [], [], []
+            nz_pk, nz_rms, ny_pk, ny_rms = [], [], [], []
+            for seed in seeds:
+                res, m, felt = fly(fault, severity, seed, excite)
+                d, k = _delay(res)
+                delays.append(d)
+                kinds.append(k)
+                started = [e for e in res.events if e["kind"] == "excitation"]
+                doublets.append(len(started))
+                if excite:
+                    flown.append(
+                        f"- {name}, seed {seed}: "
+                        + (
+                            ", ".join(
+                                f"{e['time_s']:.2f} s {e['surface']} "
+                                f"({e['alarm_rate_per_h']:.0f}/h)"
+                                for e in started
+                            )
+                            or "none"
+                        )
+                    )
+                J.append(m["post_fault"]["cost_J"])
+                t, nz, ny = comfort(res, felt)
+                w = t >= T_FAULT_S
+                series[excite].append((nz[w], ny[w]))
+                nz_pk.append(np.max(np.abs(nz[w])))
+                nz_rms.append(_rms(nz[w]))
+                ny_pk.append(np.max(np.abs(ny[w])))
+                ny_rms.append(_rms(ny[w]))
+            rows[excite] = {
+                "delay": _fmt(delays, len(seeds)),
+                "kinds": ", ".join(sorted(set(kinds))),
+                "doublets": f"{np.mean(doublets):.2f}",
+                "J": f"{np.mean(J):.3g}",
+                "nz": f"{np.max(nz_pk):.4f} / {np.mean(nz_rms):.4f}",
+                "ny": f"{np.max(ny_pk):.4f} / {np.mean(ny_rms):.4f}",
+            }
+        dz = [a[0] - b[0] for a, b in zip(series[True], series[False], strict=True)]
+        dy = [a[1] - b[1] for a, b in zip(series[True], series[False], strict=True)]
+        diff_z = f"{max(np.max(np.abs(x)) for x in dz):.4f} / {np.mean([_rms(x) for x in dz]):.4f}"
+        diff_y = f"{max(np.max(np.abs(x)) for x in dy):.4f} / {np.mean([_rms(x) for x in dy]):.4f}"
+        for excite in (False, True):
+            r = rows[excite]
+            tail = f"{diff_z} | {diff_y}" if excite else "| "
+            print(
+                f"| {name if not excite else ''} | {'on' if excite else 'off'} | {r['delay']} | "
+                f"{r['kinds']} | {r['doublets']} | {r['J']} | {r['nz']} | {r['ny']} | {tail} |",
+                flush=True,
+            )
+    print("\nDoublets flown (time, surface, the alarm level that began it):\n")
+    print("\n".join(flown))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,455 @@
+"""ROC and delay curves of the GLR test from the campaigns' records, for docs/fdi.md.
+
+``python3 docs/fdi/roc.py RESULTS`` reads the records of the campaigns run into ``RESULTS/<name>``
+(``ftcsim campaign scenarios/campaigns/<name>.yaml --out RESULTS/<name>``: glr-roc,
+glr-false-alarms, glr-roc-kinds, glr-roc-mismatch, glr-npa-vs-assumed), prints the tables of
+docs/fdi.md and writes the figures ``roc-loss.png``, ``false-alarms.png``, ``roc-kinds.png``,
+``roc-mismatch.png`` beside this script.
+
+Everything is read from each run's ``roc`` section (metrics.json: its first alarm at each stated
+rate λ, from the recorded alarm level; no run is flown again):
+
+- *detection probability* at λ: the fraction of faulty runs whose first alarm at λ came after
+  the fault (a run whose first alarm came before it is a false alarm, not a detection);
+- *delay* at λ: that alarm's time after the fault (the declaration follows after the 0.5 s
+  isolation, when it confirms);
+- *false-alarm rate* at λ: false first alarms per hour of fault-free flight watched (the time
+  from the warm-up to the first alarm or the fault). Runs that share a seed and an air share
+  their flight until the fault (common random numbers), so each (arm, air, seed) is counted
+  once, from its fault-free run. With n alarms in T hours the 95 % upper limit is Garwood's
+  χ²₀.₉₅(2n + 2)/2T.
+
+The NPA comparison (glr-npa-vs-assumed) is paired run for run: pass rates, the cost J, and an
+exact McNemar test on the discordant pairs (two-sided binomial test with p = 1/2) and a sign test
+on J.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from collections import defaultdict
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+import scipy.stats
+
+from ftcsim.harness.evaluate.results import ROC_RATES_PER_H, roc_rate_key
+
+HERE = Path(__file__).resolve().parent
+SEVERITIES = ("light", "moderate", "severe")
+SURFACES = ("elevator", "aileron", "rudder")
+COLOURS = {"light": "tab:green", "moderate": "tab:orange", "severe": "tab:red"}
+STYLES = {"elevator": "-", "aileron": "--", "rudder": ":"}
+MARKERS = {"elevator": "s", "aileron": "o", "rudder": "^"}
+
+
+def records(folder: Path) -> list[dict]:
+    """The campaign's run records (each with its arm: ``law``, "" for the base)."""
+    out = []
+    for p in sorted((folder / "records").glob("*.json")):
+        r = json.loads(p.read_text())
+        r.setdefault("law", "")
+        r["campaign"] = folder.name
+        out.append(r)
+    return out
+
+
+def _rate(r: dict, lam: float) -> dict | None:
+    return r["metrics"].get("roc", {}).get("rates", {}).get(roc_rate_key(lam))
+
+
+def detection(runs: list[dict], lam: float) -> tuple[float, list[float], int, int]:
+    """(P_D, delays, detections with the fault's surface most significant at the alarm, n)."""
+    delays, right = [], 0
+    for r in runs:
+        o = _rate(r, lam)
+        if o is not None and o["delay_s"] is not None:
+            delays.append(o["delay_s"])
+            right += o["alarm_surface"] == r["values"].get("faults[0].surface", "rudder")
+    n = len(runs)
+    return (len(delays) / n if n else float("nan")), delays, right, n
+
+
+def false_alarms(free_runs: list[dict], lam: float) -> tuple[int, float]:
+    """(false first alarms, hours watched) over fault-free runs, each flight once."""
+    n, hours = 0, 0.0
+    for r in free_runs:
+        o = _rate(r, lam)
+        if o is None:
+            continue
+        n += bool(o["false_alarm"])
+        hours += o["at_risk_s"] / 3600.0
+    return n, hours
+
+
+def garwood_ucl(n: int, hours: float) -> float:
+    """The 95 % upper confidence limit on a Poisson rate after n events in ``hours``."""
+    return float(scipy.stats.chi2.ppf(0.95, 2 * n + 2) / 2.0 / hours)
+
+
+def _unique_free(runs: list[dict]) -> list[dict]:
+    """Fault-free runs, one per (arm, air, seed): a no-op loss on any surface is one flight."""
+    seen: dict[tuple, dict] = {}
+    for r in runs:
+        if r["metrics"].get("roc", {}).get("fault_s") is not None:
+            continue
+        v = r["values"]
+        key = (
+            r["campaign"],
+            r["law"],
+            v.get("mismatch.turbulence.severity"),
+            v.get("mismatch.seed"),
+        )
+        seen.setdefault(key, r)
+    return list(seen.values())
+
+
+def _delay_stats(d: list[float]) -> str:
+    if not d:
+        return "—"
+    return f"{np.median(d):.2f} [{min(d):.2f}, {max(d):.2f}]"
+
+
+def _fa_cell(n: int, h: float) -> str:
+    return f"{n} in {h:.3f} h (UCL {garwood_ucl(n, h):.0f})" if h > 0 else "—"
+
+
+def _panel_pd(ax, lam: np.ndarray, pd: list[float], **kw) -> None:
+    ax.plot(lam, pd, **kw)
+
+
+def _axes_rates(ax, ylabel: str, ylog: bool = False) -> None:
+    ax.set_xscale("log")
+    if ylog:
+        ax.set_yscale("log")
+    ax.set_xlabel("stated false-alarm rate λ (per flight hour)")
+    ax.set_ylabel(ylabel)
+    ax.grid(True, which="both", alpha=0.3)
+
+
+def _fa_panel(ax, groups: dict[str, list[dict]], colours: dict[str, str]) -> None:
+    """Measured false-alarm rate (or its 95 % upper limit when none) against λ, with y = λ."""
+    lam = np.array(ROC_RATES_PER_H)
+    for label, free in groups.items():
+        meas, ucl = [], []
+        for x in lam:
+            n, h = false_alarms(free, x)
+            meas.append(n / h if h > 0 and n > 0 else np.nan)
+            ucl.append(garwood_ucl(n, h) if h > 0 else np.nan)
+        c = colours[label]
+        ax.plot(lam, meas, "o-", color=c, label=f"{label}: measured")
+        ax.plot(lam, ucl, "v:", color=c, alpha=0.7, label=f"{label}: 95 % upper limit")
+    ax.plot(lam, lam, "k-", lw=1, label="stated rate (y = λ)")
+    _axes_rates(ax, "false alarms per flight hour", ylog=True)
+    ax.set_title("false alarms (fault-free flight)")
+    ax.legend(fontsize=7, loc="lower right")
+
+
+SURFACE_COLOURS = {"elevator": "tab:blue", "aileron": "tab:orange", "rudder": "tab:green"}
+#: Curves that coincide (detected at once at every λ) are drawn this far apart, for visibility.
+OFFSET = {
+    ("elevator", 0.0): 0.025,
+    ("elevator", 0.5): 0.015,
+    ("aileron", 0.0): 0.005,
+    ("aileron", 0.5): -0.005,
+    ("rudder", 0.0): -0.015,
+    ("rudder", 0.5): -0.025,
+}
+
+
+def roc_loss(runs: list[dict], out: Path, free_runs: list[dict]) -> None:
+    """Figures and tables: losses of each surface (η 0 and 0.5) in each air; the false alarms.
+
+    The false alarms pool the campaign's fault-free flights with ``free_runs`` (glr-false-alarms).
+    """
+    lam = np.array(ROC_RATES_PER_H)
+    fig, axes = plt.subplots(2, 3, figsize=(15, 8.5), sharex=True)
+    print("\n#### Losses, no manoeuvre (glr-roc)\n")
+    shown = (0.001, 1.0, 100.0, 1000.0)
+    head = " | ".join(f"λ = {x:g}/h" for x in shown)
+    print(f"| air | fault | {head} |")
+    print("|---|---|" + "---|" * len(shown))
+    for col, sev in enumerate(SEVERITIES):
+        for eta in (0.0, 0.5):
+            for surf in SURFACES:
+                cell = [
+                    r
+                    for r in runs
+                    if r["values"]["mismatch.turbulence.severity"] == sev
+                    and r["values"]["faults[0].surface"] == surf
+                    and r["values"]["faults[0].eta"] == eta
+                ]
+                if not cell:
+                    continue
+                pd, med, texts = [], [], []
+                for x in lam:
+                    p, d, right, n = detection(cell, x)
+                    pd.append(p)
+                    med.append(np.median(d) if d else np.nan)
+                    if x in shown:
+                        texts.append(f"{len(d)}/{n} ({right}), {_delay_stats(d)} s")
+                kw = {
+                    "color": SURFACE_COLOURS[surf],
+                    "ls": "-" if eta == 0.0 else "--",
+                    "marker": MARKERS[surf],
+                    "mfc": "none" if eta else None,
+                    "label": f"{surf} lost" if eta == 0.0 else f"{surf} η = 0.5",
+                }
+                axes[0, col].plot(lam, np.array(pd) + OFFSET[(surf, eta)], **kw)
+                axes[1, col].plot(lam, med, **kw)
+                print(f"| {sev} | {surf} η = {eta:g} | " + " | ".join(texts) + " |")
+        faulty = [
+            r
+            for r in runs
+            if r["values"]["mismatch.turbulence.severity"] == sev
+            and r["metrics"]["roc"]["fault_s"] is not None
+        ]
+        early = sum(
+            all((_rate(r, x) or {}).get("false_alarm", False) for x in lam if _rate(r, x))
+            for r in faulty
+        )
+        if faulty and early:
+            axes[0, col].text(
+                0.5,
+                0.5,
+                f"{early} of {len(faulty)} faulty flights raised\na false alarm before the "
+                "fault\nat every λ (false-alarms.png)",
+                transform=axes[0, col].transAxes,
+                ha="center",
+                fontsize=9,
+            )
+        axes[0, col].set_title(f"{sev} air: detected within 15 s of the fault")
+        _axes_rates(axes[0, col], "detection probability")
+        axes[0, col].set_ylim(-0.05, 1.05)
+        axes[1, col].set_title(f"{sev} air: median delay of the detected")
+        _axes_rates(axes[1, col], "alarm after the fault (s)")
+        axes[1, col].set_ylim(0, 15)
+    axes[0, 0].legend(fontsize=8, loc="center left")
+    fig.suptitle(
+        "GLR test, losses at 10 s with no manoeuvre (exact plant, filter designed for moderate "
+        "air, 4 seeds per cell; a run whose first alarm precedes the fault is no detection; "
+        "coinciding curves offset by up to ±0.025)",
+        fontsize=10,
+    )
+    fig.tight_layout()
+    fig.savefig(out / "roc-loss.png", dpi=110)
+    plt.close(fig)
+
+    free = _unique_free(runs) + _unique_free(free_runs)
+    groups = {
+        f"{sev} air": [r for r in free if r["values"]["mismatch.turbulence.severity"] == sev]
+        for sev in SEVERITIES
+    }
+    fig, ax = plt.subplots(figsize=(7.5, 5.5))
+    _fa_panel(ax, groups, {f"{sev} air": COLOURS[sev] for sev in SEVERITIES})
+    ax.set_title(
+        f"GLR test, fault-free flight ({sum(len(g) for g in groups.values())} flights, "
+        "no manoeuvre)"
+    )
+    fig.tight_layout()
+    fig.savefig(out / "false-alarms.png", dpi=110)
+    plt.close(fig)
+    print("\nFalse alarms (each fault-free flight once):\n")
+    print("| air | flights | " + " | ".join(f"λ = {x:g}/h" for x in lam) + " |")
+    print("|---|---|" + "---|" * len(lam))
+    for sev, g in groups.items():
+        cells = " | ".join(_fa_cell(*false_alarms(g, x)) for x in lam)
+        print(f"| {sev} | {len(g)} | {cells} |")
+
+
+def roc_arms(
+    runs: list[dict], out: Path, name: str, title: str, arm_of, arms: dict[str, str]
+) -> None:
+    """Figure and table for a campaign whose arms are fault kinds or plants (one air or three)."""
+    lam = np.array(ROC_RATES_PER_H)
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.8))
+    print(f"\n#### {title}\n")
+    head = " | ".join(f"λ = {x:g}/h" for x in (0.001, 1.0, 100.0, 1000.0))
+    print(f"| arm | air | fault | {head} |")
+    print("|---|---|---|" + "---|" * 4)
+    styles = ["-", "--", ":", "-.", (0, (5, 1))]
+    markers = ["o", "s", "^", "v", "D"]
+    cells: dict[tuple, list[dict]] = defaultdict(list)
+    for r in runs:
+        if r["metrics"].get("roc", {}).get("fault_s") is None:
+            continue
+        v = r["values"]
+        key = (
+            arm_of(r),
+            v.get("mismatch.turbulence.severity", "moderate"),
+            v.get("faults[0].surface", "rudder"),
+        )
+        cells[key].append(r)
+    arm_names = list(arms)
+    for (arm, sev, surf), cell in sorted(
+        cells.items(), key=lambda kv: (arm_names.index(kv[0][0]), kv[0][1], kv[0][2])
+    ):
+        pd, med, texts = [], [], []
+        for x in lam:
+            p, d, right, n = detection(cell, x)
+            pd.append(p)
+            med.append(np.median(d) if d else np.nan)
+            if x in (0.001, 1.0, 100.0, 1000.0):
+                texts.append(f"{len(d)}/{n} ({right}), {_delay_stats(d)} s")
+        i = arm_names.index(arm)
+        colour = COLOURS[sev] if len({k[1] for k in cells}) > 1 else f"C{i}"
+        kw = {
+            "color": colour,
+            "ls": styles[i % 5] if len({k[1] for k in cells}) > 1 else STYLES[surf],
+            "marker": markers[i % 5] if len({k[1] for k in cells}) > 1 else MARKERS[surf],
+        }
+        label = (
+            f"{arms[arm]}, {sev} air"
+            if len({k[1] for k in cells}) > 1
+            else f"{arms[arm]}: {surf} lost"
+        )
+        axes[0].plot(lam, pd, label=label, **kw)
+        axes[1].plot(lam, med, label=label, **kw)
+        print(f"| {arms[arm]} | {sev} | {surf} | " + " | ".join(texts) + " |")
+    axes[0].set_title("detected within 15 s of the fault")
+    _axes_rates(axes[0], "detection probability")
+    axes[0].set_ylim(-0.05, 1.05)
+    axes[0].legend(fontsize=6.5, loc="lower right")
+    axes[1].set_title("median delay of the detected")
+    _axes_rates(axes[1], "alarm after the fault (s)")
+    axes[1].set_ylim(0, 15)
+    free = _unique_free(runs)
+    groups: dict[str, list[dict]] = defaultdict(list)
+    for r in free:
+        groups[arms[arm_of(r)]].append(r)
+    if not groups:  # no fault-free arm: the flights until the fault, once per (air, seed)
+        seen: dict[tuple, dict] = {}
+        for r in runs:
+            v = r["values"]
+            seen.setdefault((v.get("mismatch.turbulence.severity"), v.get("mismatch.seed")), r)
+        groups = {
+            f"{sev} air": [
+                r for r in seen.values() if r["values"].get("mismatch.turbulence.severity") == sev
+            ]
+            for sev in SEVERITIES
+        }
+        colours = {f"{sev} air": COLOURS[sev] for sev in SEVERITIES}
+        _fa_panel_prefault(axes[2], groups, colours)
+    else:
+        colours = {arms[a]: f"C{i}" for i, a in enumerate(arm_names)}
+        _fa_panel(axes[2], dict(groups), colours)
+        print("\nFalse alarms (each fault-free flight once):\n")
+        print("| plant | " + " | ".join(f"λ = {x:g}/h" for x in lam) + " |")
+        print("|---|" + "---|" * len(lam))
+        for label, g in groups.items():
+            print(f"| {label} | " + " | ".join(_fa_cell(*false_alarms(g, x)) for x in lam) + " |")
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(out / name, dpi=110)
+    plt.close(fig)
+
+
+def _fa_panel_prefault(ax, groups: dict[str, list[dict]], colours: dict[str, str]) -> None:
+    """False alarms before the fault (runs that share a seed counted once)."""
+    _fa_panel(ax, groups, colours)
+    ax.set_title("false alarms (before the fault)")
+
+
+def npa(runs: list[dict]) -> None:
+    """NPA with the GLR test against the assumed diagnosis, paired by sample."""
+    by: dict[int, dict[str, dict]] = defaultdict(dict)
+    for r in runs:
+        by[r["sample"]]["assumed" if r["law"] == "assumed" else "glr"] = r
+    print("\n#### NPA: GLR diagnoser against the assumed diagnosis (glr-npa-vs-assumed)\n")
+    print(
+        "| air | pairs | pass GLR | pass assumed | GLR pass, assumed fail | GLR fail, assumed "
+        "pass | McNemar exact p | J GLR, median [min, max] | J assumed, median [min, max] | "
+        "J GLR > J assumed | sign test p | declared (GLR): delay (s) | GLR false declarations |"
+    )
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    groups: dict[str, list[tuple[dict, dict]]] = defaultdict(list)
+    for pair in by.values():
+        if len(pair) == 2:
+            sev = pair["glr"]["values"]["mismatch.turbulence.severity"]
+            groups[sev].append((pair["glr"], pair["assumed"]))
+    groups["all"] = [p for s in SEVERITIES for p in groups.get(s, [])]
+    for sev in (*SEVERITIES, "all"):
+        pairs = groups.get(sev, [])
+        if not pairs:
+            continue
+        pg = [g["verdict"] == "pass" for g, _ in pairs]
+        pa = [a["verdict"] == "pass" for _, a in pairs]
+        b = sum(x and not y for x, y in zip(pg, pa, strict=True))
+        c = sum(y and not x for x, y in zip(pg, pa, strict=True))
+        p_mc = scipy.stats.binomtest(b, b + c, 0.5).pvalue if b + c else 1.0
+        Jg = [g["metrics"]["post_fault"]["cost_J"] for g, _ in pairs]
+        Ja = [a["metrics"]["post_fault"]["cost_J"] for _, a in pairs]
+        more = sum(x > y for x, y in zip(Jg, Ja, strict=True))
+        ties = sum(x == y for x, y in zip(Jg, Ja, strict=True))
+        n_sign = len(pairs) - ties
+        p_sign = scipy.stats.binomtest(more, n_sign, 0.5).pvalue if n_sign else 1.0
+        delays = [g["metrics"]["diagnosis"]["first"]["delay_s"] for g, _ in pairs]
+        got = [d for d in delays if d is not None]
+        dtext = f"{len(got)}/{len(pairs)}, {_delay_stats(got)}"
+        fa = [g["metrics"]["diagnosis"]["false_alarms"] for g, _ in pairs]
+        fa_text = f"{sum(fa)} in {sum(x > 0 for x in fa)} runs"
+        print(
+            f"| {sev} | {len(pairs)} | {sum(pg)} | {sum(pa)} | {b} | {c} | {p_mc:.3g} | "
+            f"{np.median(Jg):.4g} [{min(Jg):.4g}, {max(Jg):.4g}] | "
+            f"{np.median(Ja):.4g} [{min(Ja):.4g}, {max(Ja):.4g}] | {more}/{n_sign} | "
+            f"{p_sign:.3g} | {dtext} | {fa_text} |"
+        )
+    print("\nFailed criteria (runs failing each):\n")
+    print("| criterion | GLR | assumed |")
+    print("|---|---|---|")
+    count: dict[str, list[int]] = defaultdict(lambda: [0, 0])
+    for s_ in SEVERITIES:
+        for g, a in groups.get(s_, []):
+            for j, r in enumerate((g, a)):
+                for why in {w.split(":")[0] for w in r["reasons"]}:
+                    count[why][j] += 1
+    for why, (ng, na) in sorted(count.items()):
+        print(f"| {why} | {ng} | {na} |")
+
+
+def main() -> None:
+    """Print the tables and write the figures."""
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("results", type=Path, help="the folder holding the campaigns' output folders")
+    args = ap.parse_args()
+    res = args.results
+    if (res / "glr-roc").is_dir():
+        extra = res / "glr-false-alarms"
+        roc_loss(records(res / "glr-roc"), HERE, records(extra) if extra.is_dir() else [])
+    if (res / "glr-roc-kinds").is_dir():
+        kinds = {"": "rudder loss", "stuck": "rudder stuck 0.01 rad", "floating": "rudder floating"}
+        roc_arms(
+            records(res / "glr-roc-kinds"),
+            HERE,
+            "roc-kinds.png",
+            "GLR test, rudder faults at 10 s, no manoeuvre: loss, stuck 0.01 rad, floating",
+            lambda r: r["law"],
+            kinds,
+        )
+    if (res / "glr-roc-mismatch").is_dir():
+        plants = {
+            "": "nominal plant",
+            "lateral-30": "lateral −30 %",
+            "lateral+30": "lateral +30 %",
+            "longitudinal-20": "longitudinal −20 %",
+            "longitudinal+20": "longitudinal +20 %",
+        }
+        roc_arms(
+            records(res / "glr-roc-mismatch"),
+            HERE,
+            "roc-mismatch.png",
+            "GLR test on mismatched plants (moderate air, losses at 10 s, no manoeuvre)",
+            lambda r: r["law"],
+            plants,
+        )
+    if (res / "glr-npa-vs-assumed").is_dir():
+        npa(records(res / "glr-npa-vs-assumed"))
+
+
+if __name__ == "__main__":
+    main()
