@@ -3,7 +3,8 @@
 ``python3 docs/fdi/excitation.py [--seeds N]`` flies the GLR ROC campaigns' base
 (scenarios/campaigns/base/glr-quiet.yaml: exact plant, no manoeuvre, fault at 10 s, 25 s, the test
 set for 0.001 per hour) with and without the excitation (its defaults), on the same turbulence and
-noise seeds 1..N, and prints per case:
+noise seeds 1..N (``--trigger R`` sets ``trigger_alarms_per_hour``, ``--cases`` picks cases), and
+prints per case:
 
 - the first declaration's delay after the fault (at the run's stated rate) and on which surface;
 - the doublets flown per run;
@@ -55,7 +56,7 @@ CASES: dict[str, tuple[dict, str]] = {
 }
 
 
-def fly(fault: dict, severity: str, seed: int, excite: bool):
+def fly(fault: dict, severity: str, seed: int, excite: bool, excitation: dict | None = None):
     """One run of the base: (result, metrics, [f_x, f_y, f_z, g] at each control sample)."""
     raw = yaml.safe_load(BASE.read_text())
     raw = copy.deepcopy(raw)
@@ -63,7 +64,7 @@ def fly(fault: dict, severity: str, seed: int, excite: bool):
     raw["mismatch"]["turbulence"] = {"severity": severity}
     raw["mismatch"]["seed"] = seed
     if excite:
-        raw["diagnosis"]["excitation"] = {}
+        raw["diagnosis"]["excitation"] = dict(excitation or {})
     seen: list[list[float]] = []
     sample = NativePlant.sample
 
@@ -109,7 +110,10 @@ def main() -> None:
     """Print the table (markdown)."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, default=4)
+    ap.add_argument("--trigger", type=float, help="trigger_alarms_per_hour (default: the field's)")
+    ap.add_argument("--cases", nargs="*", choices=list(CASES), help="only these cases")
     args = ap.parse_args()
+    excitation = {} if args.trigger is None else {"trigger_alarms_per_hour": args.trigger}
     seeds = range(1, args.seeds + 1)
     print(
         "| case | excitation | declared: delay (s), mean [min, max] | first declared | "
@@ -119,29 +123,34 @@ def main() -> None:
     print("|---|---|---|---|---|---|---|---|---|---|")
     flown: list[str] = []
     for name, (fault, severity) in CASES.items():
+        if args.cases and name not in args.cases:
+            continue
         rows: dict[bool, dict] = {}
         series: dict[bool, list] = {False: [], True: []}
         for excite in (False, True):
             delays, kinds, doublets, J = [], [], [], []
             nz_pk, nz_rms, ny_pk, ny_rms = [], [], [], []
             for seed in seeds:
-                res, m, felt = fly(fault, severity, seed, excite)
+                res, m, felt = fly(fault, severity, seed, excite, excitation)
                 d, k = _delay(res)
                 delays.append(d)
                 kinds.append(k)
                 started = [e for e in res.events if e["kind"] == "excitation"]
                 doublets.append(len(started))
+                decl = [e for e in res.events if e["kind"] == "diagnosis_declared"]
+                said = (
+                    f"{decl[0]['time_s']:.2f} s {decl[0]['surface']} {decl[0]['fault']}"
+                    if decl
+                    else "none"
+                )
+                flown.append(f"- {name}, {'on' if excite else 'off'}, seed {seed}: declared {said}")
                 if excite:
-                    flown.append(
-                        f"- {name}, seed {seed}: "
-                        + (
-                            ", ".join(
-                                f"{e['time_s']:.2f} s {e['surface']} "
-                                f"({e['alarm_rate_per_h']:.0f}/h)"
-                                for e in started
-                            )
-                            or "none"
+                    flown[-1] += "; doublets " + (
+                        ", ".join(
+                            f"{e['time_s']:.2f} s {e['surface']} ({e['alarm_rate_per_h']:.0f}/h)"
+                            for e in started
                         )
+                        or "none"
                     )
                 J.append(m["post_fault"]["cost_J"])
                 t, nz, ny = comfort(res, felt)
@@ -171,7 +180,7 @@ def main() -> None:
                 f"{r['kinds']} | {r['doublets']} | {r['J']} | {r['nz']} | {r['ny']} | {tail} |",
                 flush=True,
             )
-    print("\nDoublets flown (time, surface, the alarm level that began it):\n")
+    print("\nPer run: the first declaration; doublets (time, surface, the level that began it):\n")
     print("\n".join(flown))
 
 

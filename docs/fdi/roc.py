@@ -116,7 +116,9 @@ def _delay_stats(d: list[float]) -> str:
 
 
 def _fa_cell(n: int, h: float) -> str:
-    return f"{n} in {h:.3f} h (UCL {garwood_ucl(n, h):.0f})" if h > 0 else "—"
+    if h <= 0:
+        return f"{n} at the first evaluation" if n else "—"
+    return f"{n} in {h:.3g} h (UCL {garwood_ucl(n, h):.3g})"
 
 
 def _panel_pd(ax, lam: np.ndarray, pd: list[float], **kw) -> None:
@@ -286,38 +288,50 @@ def roc_arms(
         )
         cells[key].append(r)
     arm_names = list(arms)
-    for (arm, sev, surf), cell in sorted(
-        cells.items(), key=lambda kv: (arm_names.index(kv[0][0]), kv[0][1], kv[0][2])
-    ):
-        pd, med, texts = [], [], []
+    order = sorted(cells, key=lambda k: (arm_names.index(k[0]), k[1], k[2]))
+    for arm, sev, surf in order:
+        texts = []
+        for x in (0.001, 1.0, 100.0, 1000.0):
+            _, d, right, n = detection(cells[(arm, sev, surf)], x)
+            texts.append(f"{len(d)}/{n} ({right}), {_delay_stats(d)} s")
+        print(f"| {arms[arm]} | {sev} | {surf} | " + " | ".join(texts) + " |")
+    # the figure: each arm in each air, its surfaces pooled
+    pooled: dict[tuple, list[dict]] = defaultdict(list)
+    for (arm, sev, _), cell in cells.items():
+        pooled[(arm, sev)] += cell
+    several_airs = len({k[1] for k in pooled}) > 1
+    top = 0.0
+    for arm, sev in sorted(pooled, key=lambda k: (arm_names.index(k[0]), SEVERITIES.index(k[1]))):
+        cell = pooled[(arm, sev)]
+        pd, med = [], []
         for x in lam:
-            p, d, right, n = detection(cell, x)
+            p, d, _, _ = detection(cell, x)
             pd.append(p)
             med.append(np.median(d) if d else np.nan)
-            if x in (0.001, 1.0, 100.0, 1000.0):
-                texts.append(f"{len(d)}/{n} ({right}), {_delay_stats(d)} s")
         i = arm_names.index(arm)
-        colour = COLOURS[sev] if len({k[1] for k in cells}) > 1 else f"C{i}"
+        surfaces = sorted({r["values"].get("faults[0].surface", "rudder") for r in cell})
         kw = {
-            "color": colour,
-            "ls": styles[i % 5] if len({k[1] for k in cells}) > 1 else STYLES[surf],
-            "marker": markers[i % 5] if len({k[1] for k in cells}) > 1 else MARKERS[surf],
+            "color": COLOURS[sev] if several_airs else f"C{i}",
+            "ls": styles[i % 5],
+            "marker": markers[i % 5],
         }
         label = (
             f"{arms[arm]}, {sev} air"
-            if len({k[1] for k in cells}) > 1
-            else f"{arms[arm]}: {surf} lost"
+            if several_airs
+            else f"{arms[arm]} ({len(cell)} flights: {', '.join(surfaces)} lost)"
         )
-        axes[0].plot(lam, pd, label=label, **kw)
+        shift = (i - (len(arm_names) - 1) / 2.0) * 0.02  # coinciding curves drawn apart
+        axes[0].plot(lam, np.array(pd) + shift, label=label, **kw)
         axes[1].plot(lam, med, label=label, **kw)
-        print(f"| {arms[arm]} | {sev} | {surf} | " + " | ".join(texts) + " |")
-    axes[0].set_title("detected within 15 s of the fault")
+        top = max(top, float(np.nanmax(med)) if np.isfinite(med).any() else 0.0)
+    spread = (len(arm_names) - 1) / 2.0 * 0.02
+    axes[0].set_title(f"detected within 15 s of the fault (curves offset ≤ ±{spread:.2g})")
     _axes_rates(axes[0], "detection probability")
     axes[0].set_ylim(-0.05, 1.05)
     axes[0].legend(fontsize=6.5, loc="lower right")
     axes[1].set_title("median delay of the detected")
     _axes_rates(axes[1], "alarm after the fault (s)")
-    axes[1].set_ylim(0, 15)
+    axes[1].set_ylim(0, min(15.0, max(2.0, 1.15 * top)))
     free = _unique_free(runs)
     groups: dict[str, list[dict]] = defaultdict(list)
     for r in free:
@@ -349,10 +363,55 @@ def roc_arms(
     plt.close(fig)
 
 
+def isolation(runs: list[dict], arm_of, arms: dict[str, str]) -> None:
+    """At the campaign's own stated rate: what the first and last declarations named."""
+    cells: dict[tuple, list[dict]] = defaultdict(list)
+    for r in runs:
+        if r["metrics"].get("roc", {}).get("fault_s") is None:
+            continue
+        v = r["values"]
+        key = (
+            list(arms).index(arm_of(r)),
+            v.get("mismatch.turbulence.severity", "moderate"),
+            v.get("faults[0].surface", "rudder"),
+            v.get("faults[0].eta", ""),
+        )
+        cells[key].append(r)
+    print("\nDeclarations at the runs' own rate (0.001 per hour):\n")
+    print(
+        "| arm | air | fault | false declaration before the fault | first declaration after "
+        "it: right surface / right kind | last declaration's kind on the faulty surface | "
+        "later declarations on another surface |"
+    )
+    print("|---|---|---|---|---|---|---|")
+    for key in sorted(cells):
+        cell = cells[key]
+        before = after_other = right_surface = right_kind = 0
+        finals: dict[str, int] = defaultdict(int)
+        for r in cell:
+            t_f = r["metrics"]["roc"]["fault_s"]
+            d = r["metrics"]["diagnosis"]
+            early = d["first_false_alarm_s"] is not None and d["first_false_alarm_s"] < t_f
+            before += early
+            if not early and d["first"]["time_s"] is not None:
+                right_surface += bool(d["first"]["surface_ok"])
+                right_kind += bool(d["first"]["surface_ok"] and d["first"]["kind_ok"])
+            if d["final"]["kind"] is not None:
+                finals[d["final"]["kind"]] += 1
+            after_other += d["false_alarms"] > 0 and not early
+        fault = f"{key[2]}" + (f" η = {key[3]:g}" if key[3] != "" else "")
+        fin = ", ".join(f"{k} {n}" for k, n in sorted(finals.items())) or "—"
+        print(
+            f"| {arms[list(arms)[key[0]]]} | {key[1]} | {fault} | {before}/{len(cell)} | "
+            f"{right_surface} / {right_kind} | {fin} | {after_other} |"
+        )
+
+
 def _fa_panel_prefault(ax, groups: dict[str, list[dict]], colours: dict[str, str]) -> None:
     """False alarms before the fault (runs that share a seed counted once)."""
     _fa_panel(ax, groups, colours)
-    ax.set_title("false alarms (before the fault)")
+    n = sum(len(g) for g in groups.values())
+    ax.set_title(f"false alarms before the fault ({n} flights)")
 
 
 def npa(runs: list[dict]) -> None:
@@ -421,6 +480,7 @@ def main() -> None:
     if (res / "glr-roc").is_dir():
         extra = res / "glr-false-alarms"
         roc_loss(records(res / "glr-roc"), HERE, records(extra) if extra.is_dir() else [])
+        isolation(records(res / "glr-roc"), lambda r: r["law"], {"": "loss"})
     if (res / "glr-roc-kinds").is_dir():
         kinds = {"": "rudder loss", "stuck": "rudder stuck 0.01 rad", "floating": "rudder floating"}
         roc_arms(
@@ -431,6 +491,7 @@ def main() -> None:
             lambda r: r["law"],
             kinds,
         )
+        isolation(records(res / "glr-roc-kinds"), lambda r: r["law"], kinds)
     if (res / "glr-roc-mismatch").is_dir():
         plants = {
             "": "nominal plant",
@@ -447,6 +508,7 @@ def main() -> None:
             lambda r: r["law"],
             plants,
         )
+        isolation(records(res / "glr-roc-mismatch"), lambda r: r["law"], plants)
     if (res / "glr-npa-vs-assumed").is_dir():
         npa(records(res / "glr-npa-vs-assumed"))
 
