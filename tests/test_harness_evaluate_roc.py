@@ -82,6 +82,21 @@ def test_the_roc_of_one_run_is_what_runs_at_other_rates_do(quiet_run):
     )
 
 
+def test_exceedances_count_each_evaluation_once():
+    """A fault-free flight in moderate air (seed 1: a test below 1000 per hour at 6.5 s)."""
+    raw = raw_scenario(QUIET_AILERON, faults=[], duration_s=8.0)
+    raw = raw_scenario(raw, mismatch={"turbulence": {"severity": "moderate"}})
+    res, _ = _fly(raw)
+    roc = compute_metrics(res)["roc"]
+    cols = res.recorder.columns()
+    # the evaluations: every 15th sample (0.25 s at 60 Hz), the level held in between
+    level = np.min([cols[c] for c in GLR_COLUMNS], axis=0)[15::15]
+    for rate in (100.0, 1000.0):
+        assert roc["rates"][roc_rate_key(rate)]["exceedances"] == int(np.sum(level < rate))
+    assert roc["rates"]["at_1000_per_h"]["exceedances"] > 0
+    assert roc["rates"]["at_1000_per_h"]["false_alarm"]
+
+
 def _cols(levels: dict[int, float], n: int = 40, stride: int = 2) -> dict[str, np.ndarray]:
     """A record of n samples at 1 s whose level is ``levels[k]`` from evaluation k on."""
     level = np.full(n, np.inf)

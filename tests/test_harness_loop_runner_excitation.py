@@ -118,7 +118,7 @@ def test_the_excitation_declares_the_quiet_aileron_loss_sooner(on_and_off):
     assert d["time_s"] < 13.0
 
 
-def test_a_dwell_shorter_than_the_doublet_is_bad_input():
+def test_a_short_dwell_or_a_trigger_not_above_the_stated_rate_is_bad_input():
     raw = raw_scenario(QUIET_AILERON, diagnosis={"excitation": {"width_s": 2.0, "dwell_s": 3.0}})
     with pytest.raises(InputError, match=r"dwell_s = 3\.0"):
         parse_scenario(raw)
