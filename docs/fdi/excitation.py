@@ -17,6 +17,10 @@ prints per case:
   without the excitation, and the peak and RMS of the difference between the two runs on the
   same seed (the excitation's own increment, the accommodation's change included).
 
+``--figure`` instead draws ``excitation.png`` beside this script: the slow case (aileron lost,
+light air, seed 1) with and without the excitation — the aileron's alarm level against the
+trigger and the stated rate, the aileron command, and the load factors at the c.g.
+
 Every run is one process after the other (one core).
 """
 
@@ -106,13 +110,67 @@ def _fmt(xs: list[float | None], n: int) -> str:
     return f"{len(got)}/{n}: {np.mean(got):.2f} [{min(got):.2f}, {max(got):.2f}]"
 
 
+def figure(out: Path) -> None:
+    """The slow case, seed 1, with and without the excitation (``excitation.png``)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fault, severity = CASES["aileron loss, light air"]
+    fig, axes = plt.subplots(3, 1, figsize=(9, 9), sharex=True)
+    stated = yaml.safe_load(BASE.read_text())["diagnosis"]["false_alarms_per_hour"]
+    for excite, colour in ((False, "tab:gray"), (True, "tab:blue")):
+        res, _, felt = fly(fault, severity, 1, excite)
+        cols = res.recorder.columns()
+        t = cols["t_s"]
+        label = "with excitation" if excite else "without"
+        level = np.where(
+            np.isfinite(cols["alarm_rate_da_per_h"]), cols["alarm_rate_da_per_h"], np.nan
+        )
+        axes[0].semilogy(t, np.maximum(level, 1e-6), color=colour, label=f"aileron level, {label}")
+        axes[1].plot(t, cols["da_cmd_rad"], color=colour, label=f"aileron command, {label}")
+        _, nz, ny = comfort(res, felt)
+        if excite:
+            axes[2].plot(t, ny, color="tab:blue", label="n_y, with excitation")
+            axes[2].plot(t, nz, color="tab:orange", lw=0.8, label="n_z − 1, with excitation")
+        for e in res.events:
+            if e["kind"] == "excitation" and excite:
+                for ax in axes:
+                    ax.axvline(e["time_s"], color="tab:blue", ls=":", lw=1)
+            if e["kind"] == "diagnosis_declared":
+                for ax in axes:
+                    ax.axvline(e["time_s"], color=colour, ls="--", lw=1)
+    axes[0].axhline(1000.0, color="tab:red", lw=1, label="trigger, 1000 per hour")
+    axes[0].axhline(stated, color="k", lw=1, label=f"stated rate, {stated:g} per hour")
+    axes[0].set_ylabel("alarm level (per flight hour)")
+    axes[0].set_ylim(1e-6, 1e6)
+    axes[1].set_ylabel("aileron command (rad)")
+    axes[2].set_ylabel("load factor at the c.g. (g)")
+    axes[2].set_xlabel("time (s); fault at 10 s; dotted: doublets begin, dashed: declarations")
+    for ax in axes:
+        ax.axvline(T_FAULT_S, color="tab:red", lw=1.5)
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8, loc="upper left")
+    fig.suptitle(
+        "Active excitation on the slow case: aileron lost at 10 s, light air, no manoeuvre (seed 1)"
+    )
+    fig.tight_layout()
+    fig.savefig(out / "excitation.png", dpi=110)
+    plt.close(fig)
+
+
 def main() -> None:
-    """Print the table (markdown)."""
+    """Print the table (markdown), or draw the figure (``--figure``)."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, default=4)
     ap.add_argument("--trigger", type=float, help="trigger_alarms_per_hour (default: the field's)")
     ap.add_argument("--cases", nargs="*", choices=list(CASES), help="only these cases")
+    ap.add_argument("--figure", action="store_true", help="draw excitation.png instead")
     args = ap.parse_args()
+    if args.figure:
+        figure(Path(__file__).resolve().parent)
+        return
     excitation = {} if args.trigger is None else {"trigger_alarms_per_hour": args.trigger}
     seeds = range(1, args.seeds + 1)
     print(
