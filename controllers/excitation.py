@@ -10,8 +10,8 @@ GLR window. This is the auxiliary-signal form of active fault diagnosis (Zhang, 
 design in fault detection and diagnosis", Springer 1989; Campbell & Nikoukhah, *Auxiliary Signal
 Design for Failure Detection*, Princeton 2004; Heirung & Mesbah, "Input design for active fault
 diagnosis", Annual Reviews in Control 47, 2019), with the simplest input of aircraft system
-identification, the doublet (Klein & Morelli, *Aircraft System Identification*, AIAA 2006, §9.4;
-Jategaonkar 2006, §2.5), and a trigger instead of an optimal design.
+identification, the doublet (Klein & Morelli, *Aircraft System Identification*, AIAA 2006,
+ch. 9 on experiment design; Jategaonkar 2006, ch. 2), and a trigger instead of an optimal design.
 
 Only the diagnoser's own statistics decide: its alarm level per surface (the smallest stated rate
 at which one of the surface's tests would fire, :attr:`GLRDiagnoser.alarm_rate_per_hour`) and its
