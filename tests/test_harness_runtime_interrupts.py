@@ -81,3 +81,28 @@ def test_the_first_signal_raises_later_ones_wait_and_the_handlers_come_back():
     assert {s: signal.getsignal(s) for s in interrupts.SIGNALS} == before
     assert interrupts.received() is None
     interrupts.check()  # outside a command: nothing to raise
+
+
+def test_an_interrupted_process_exits_without_exception_ignored_reports():
+    # what a pool's exit hook meets after an interrupt (a closed pipe) must not print under the
+    # CLI's one line; without quiet_teardown the same finalizer prints "Exception ignored in"
+    import subprocess
+    import sys
+
+    code = (
+        "import os\n"
+        "from ftcsim.harness.runtime.interrupts import quiet_teardown\n"
+        "class Pipe:\n"
+        "    def __del__(self):\n"
+        "        os.write(-1, b'')\n"
+        "{teardown}p = Pipe()\n"
+        "del p\n"
+    )
+    for teardown, expect_quiet in (("quiet_teardown()\n", True), ("", False)):
+        out = subprocess.run(
+            [sys.executable, "-c", code.format(teardown=teardown)],
+            capture_output=True,
+            text=True,
+            check=True,
+        )
+        assert ("Exception ignored" not in out.stderr) == expect_quiet, out.stderr

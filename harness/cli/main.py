@@ -75,12 +75,18 @@ def main(argv: Sequence[str] | None = None) -> int:
     0 ok, 1 failure or regression (or outputs that could not be written), 2 bad input, 130 / 143
     interrupted by SIGINT / SIGTERM (see :mod:`ftcsim.harness.runtime.interrupts`).
     """
-    from ftcsim.harness.runtime.interrupts import Interrupted, raising_interrupts, received
+    from ftcsim.harness.runtime.interrupts import (
+        Interrupted,
+        quiet_teardown,
+        raising_interrupts,
+        received,
+    )
 
     with raising_interrupts():
         try:
             code = _dispatch(argv)
             if received() is not None:  # the command handled the interrupt and said so itself
+                quiet_teardown()
                 return 128 + received()
             return code
         except Interrupted as raised:  # the work is stopped and cleaned up by now
@@ -90,6 +96,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             "partial ones removed",
             file=sys.stderr,
         )
+        quiet_teardown()
         return exc.exit_code
 
 

@@ -75,6 +75,17 @@ class Interrupted(KeyboardInterrupt):
         return 128 + self.signum
 
 
+def quiet_teardown() -> None:
+    """Drop "Exception ignored" reports for the rest of this process (it is exiting interrupted).
+
+    After an interrupt the CLI has printed its one line and returns its exit code; at interpreter
+    exit, the process pools' own exit hooks (concurrent.futures' wake-up pipe, closed by the
+    interrupt's clean-up) can fail and would print a traceback under it (measured: OSError EBADF
+    in ``_python_exit`` after SIGTERM in the ``regress --jobs 2`` interrupt test).
+    """
+    sys.unraisablehook = lambda info: None
+
+
 @contextmanager
 def raising_interrupts() -> Iterator[None]:
     """While active, the first SIGINT or SIGTERM raises :class:`Interrupted`; later ones wait.
