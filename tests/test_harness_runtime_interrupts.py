@@ -106,3 +106,26 @@ def test_an_interrupted_process_exits_without_exception_ignored_reports():
             check=True,
         )
         assert ("Exception ignored" not in out.stderr) == expect_quiet, out.stderr
+
+
+def test_the_cli_leaves_the_quiet_hook_in_place_after_an_interrupt(monkeypatch, capsys):
+    # raising_interrupts() puts its predecessor's hook back on exit: the quiet one must come after
+    import importlib
+    import sys
+
+    from ftcsim.harness.runtime.interrupts import Interrupted
+
+    cli = importlib.import_module("ftcsim.harness.cli.main")  # the module, not its main()
+
+    def interrupted(argv):
+        raise Interrupted(15)
+
+    monkeypatch.setattr(cli, "_dispatch", interrupted)
+    monkeypatch.setattr(sys, "unraisablehook", sys.unraisablehook)  # restored after the test
+    before = sys.unraisablehook
+    assert cli.main([]) == 143
+    assert "interrupted by SIGTERM" in capsys.readouterr().err
+    assert sys.unraisablehook is not before
+    monkeypatch.setattr(cli, "_dispatch", lambda argv: 0)
+    monkeypatch.setattr(sys, "unraisablehook", before)
+    assert cli.main([]) == 0 and sys.unraisablehook is before  # a run not interrupted: untouched

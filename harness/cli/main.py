@@ -86,18 +86,17 @@ def main(argv: Sequence[str] | None = None) -> int:
         try:
             code = _dispatch(argv)
             if received() is not None:  # the command handled the interrupt and said so itself
-                quiet_teardown()
-                return 128 + received()
-            return code
-        except Interrupted as raised:  # the work is stopped and cleaned up by now
-            exc = raised
-        print(
-            f"ftcsim: interrupted by {exc.name}: stopped; complete outputs kept, "
-            "partial ones removed",
-            file=sys.stderr,
-        )
+                code = 128 + received()
+        except Interrupted as exc:  # the work is stopped and cleaned up by now
+            print(
+                f"ftcsim: interrupted by {exc.name}: stopped; complete outputs kept, "
+                "partial ones removed",
+                file=sys.stderr,
+            )
+            code = exc.exit_code
+    if code >= 128:  # interrupted: after raising_interrupts() has put its own hook back
         quiet_teardown()
-        return exc.exit_code
+    return code
 
 
 def _dispatch(argv: Sequence[str] | None) -> int:
