@@ -149,7 +149,7 @@ def _fa_panel(ax, groups: dict[str, list[dict]], colours: dict[str, str]) -> Non
     ax.plot(lam, lam, "k-", lw=1, label="stated rate (y = λ)")
     _axes_rates(ax, "false alarms per flight hour", ylog=True)
     ax.set_title("false alarms (fault-free flight)")
-    ax.legend(fontsize=7, loc="lower right")
+    ax.legend(fontsize=7 if len(groups) <= 3 else 6, loc="lower right", ncol=1 + (len(groups) > 3))
 
 
 SURFACE_COLOURS = {"elevator": "tab:blue", "aileron": "tab:orange", "rudder": "tab:green"}
@@ -265,11 +265,26 @@ def roc_loss(runs: list[dict], out: Path, free_runs: list[dict]) -> None:
 
 
 def roc_arms(
-    runs: list[dict], out: Path, name: str, title: str, arm_of, arms: dict[str, str]
+    runs: list[dict],
+    out: Path,
+    name: str,
+    title: str,
+    arm_of,
+    arms: dict[str, str],
+    axes=None,
+    tag: str = "",
+    extra_free: list[dict] | None = None,
 ) -> None:
-    """Figure and table for a campaign whose arms are fault kinds or plants (one air or three)."""
+    """Figure and table for a campaign whose arms are fault kinds or plants (one air or three).
+
+    With ``axes`` (a row of three) it draws there, its panel titles led by ``tag``, and leaves the
+    figure to the caller. ``extra_free`` (fault-free flights of another campaign, its arms among
+    ``arms``) are pooled into the false-alarm panel and table.
+    """
     lam = np.array(ROC_RATES_PER_H)
-    fig, axes = plt.subplots(1, 3, figsize=(15, 4.8))
+    own = axes is None
+    if own:
+        fig, axes = plt.subplots(1, 3, figsize=(15, 4.8))
     print(f"\n#### {title}\n")
     head = " | ".join(f"λ = {x:g}/h" for x in (0.001, 1.0, 100.0, 1000.0))
     print(f"| arm | air | fault | {head} |")
@@ -325,17 +340,24 @@ def roc_arms(
         axes[1].plot(lam, med, label=label, **kw)
         top = max(top, float(np.nanmax(med)) if np.isfinite(med).any() else 0.0)
     spread = (len(arm_names) - 1) / 2.0 * 0.02
-    axes[0].set_title(f"detected within 15 s of the fault (curves offset ≤ ±{spread:.2g})")
+    axes[0].set_title(
+        f"{tag}detected within 15 s of the fault (curves offset ≤ ±{spread:.2g})", fontsize=10
+    )
     _axes_rates(axes[0], "detection probability")
     axes[0].set_ylim(-0.05, 1.05)
     axes[0].legend(fontsize=6.5, loc="lower right")
-    axes[1].set_title("median delay of the detected")
+    axes[1].set_title(f"{tag}median delay of the detected", fontsize=10)
     _axes_rates(axes[1], "alarm after the fault (s)")
     axes[1].set_ylim(0, min(15.0, max(2.0, 1.15 * top)))
-    free = _unique_free(runs)
-    groups: dict[str, list[dict]] = defaultdict(list)
+    if not np.isfinite(top) or top == 0.0:
+        axes[1].text(
+            0.5, 0.5, "nothing detected", transform=axes[1].transAxes, ha="center", fontsize=11
+        )
+    free = _unique_free(runs) + _unique_free(extra_free or [])
+    groups: dict[str, list[dict]] = {arms[a]: [] for a in arms}
     for r in free:
         groups[arms[arm_of(r)]].append(r)
+    groups = {k: g for k, g in groups.items() if g}
     if not groups:  # no fault-free arm: the flights until the fault, once per (air, seed)
         seen: dict[tuple, dict] = {}
         for r in runs:
@@ -357,10 +379,13 @@ def roc_arms(
         print("|---|" + "---|" * len(lam))
         for label, g in groups.items():
             print(f"| {label} | " + " | ".join(_fa_cell(*false_alarms(g, x)) for x in lam) + " |")
-    fig.suptitle(title)
-    fig.tight_layout()
-    fig.savefig(out / name, dpi=110)
-    plt.close(fig)
+    if tag:
+        axes[2].set_title(f"{tag}{axes[2].get_title()}", fontsize=10)
+    if own:
+        fig.suptitle(title)
+        fig.tight_layout()
+        fig.savefig(out / name, dpi=110)
+        plt.close(fig)
 
 
 def isolation(runs: list[dict], arm_of, arms: dict[str, str]) -> None:
@@ -471,6 +496,75 @@ def npa(runs: list[dict]) -> None:
         print(f"| {why} | {ng} | {na} |")
 
 
+def false_alarms_compare(configs: dict[str, list[dict]], out: Path) -> None:
+    """``false-alarms-robust.png``: the fault-free rates by air, one panel per configuration."""
+    lam = np.array(ROC_RATES_PER_H)
+    fig, axes = plt.subplots(1, len(configs), figsize=(7 * len(configs), 5.5), sharey=True)
+    axes = np.atleast_1d(axes)
+    print("\n#### False alarms, plain and robust (fault-free flights, each once)\n")
+    print("| configuration | air | flights | " + " | ".join(f"λ = {x:g}/h" for x in lam) + " |")
+    print("|---|---|---|" + "---|" * len(lam))
+    for ax, (config, free) in zip(axes, configs.items(), strict=True):
+        groups = {
+            f"{sev} air": [r for r in free if r["values"]["mismatch.turbulence.severity"] == sev]
+            for sev in SEVERITIES
+        }
+        _fa_panel(ax, groups, {f"{sev} air": COLOURS[sev] for sev in SEVERITIES})
+        ax.set_title(f"{config}: {len(free)} fault-free flights of 60 s, no manoeuvre")
+        ax.set_ylim(1e-3, 1e4)
+        for label, g in groups.items():
+            cells = " | ".join(_fa_cell(*false_alarms(g, x)) for x in lam)
+            print(f"| {config} | {label} | {len(g)} | {cells} |")
+    fig.suptitle(
+        "GLR test, false alarms in fault-free flight against the stated rate\n"
+        "(no solid line where no alarm was raised: the dotted line is then the 95 % upper limit)",
+        fontsize=10,
+    )
+    fig.tight_layout()
+    fig.savefig(out / "false-alarms-robust.png", dpi=110)
+    plt.close(fig)
+
+
+def mismatch_summary(
+    configs: dict[str, list[dict]], plants: dict[str, str], extra: dict[str, list[dict]]
+) -> None:
+    """Per configuration and plant: false alarms per hour and detection at 0.001 and 1 per hour.
+
+    The false alarms pool each configuration's fault-free flights of the ROC campaign with its
+    ``extra`` ones (glr-false-alarms-mismatch).
+    """
+    shown = (0.001, 1.0)
+    print("\n#### Mismatched plants, plain and robust (moderate air)\n")
+    print(
+        "| configuration | plant | "
+        + " | ".join(f"false alarms at λ = {x:g}/h (fault-free flights)" for x in shown)
+        + " | "
+        + " | ".join(f"detected at λ = {x:g}/h, median [min, max] delay (s)" for x in shown)
+        + " |"
+    )
+    print("|---|---|" + "---|" * 2 * len(shown))
+    for config, runs in configs.items():
+        free = _unique_free(runs) + _unique_free(extra.get(config, []))
+        for arm, label in plants.items():
+            g = [r for r in free if r["law"] == arm]
+            faulty = [
+                r
+                for r in runs
+                if r["law"] == arm and r["metrics"].get("roc", {}).get("fault_s") is not None
+            ]
+            if not g and not faulty:
+                continue
+            fa = []
+            for x in shown:
+                n, h = false_alarms(g, x)
+                fa.append(f"{len(g)}: " + _fa_cell(n, h))
+            det = []
+            for x in shown:
+                _, d, right, n = detection(faulty, x)
+                det.append(f"{len(d)}/{n} ({right}), {_delay_stats(d)}" if n else "—")
+            print(f"| {config} | {label} | " + " | ".join(fa) + " | " + " | ".join(det) + " |")
+
+
 def main() -> None:
     """Print the tables and write the figures."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -492,14 +586,14 @@ def main() -> None:
             kinds,
         )
         isolation(records(res / "glr-roc-kinds"), lambda r: r["law"], kinds)
+    plants = {
+        "": "nominal plant",
+        "lateral-30": "lateral −30 %",
+        "lateral+30": "lateral +30 %",
+        "longitudinal-20": "longitudinal −20 %",
+        "longitudinal+20": "longitudinal +20 %",
+    }
     if (res / "glr-roc-mismatch").is_dir():
-        plants = {
-            "": "nominal plant",
-            "lateral-30": "lateral −30 %",
-            "lateral+30": "lateral +30 %",
-            "longitudinal-20": "longitudinal −20 %",
-            "longitudinal+20": "longitudinal +20 %",
-        }
         roc_arms(
             records(res / "glr-roc-mismatch"),
             HERE,
@@ -509,6 +603,51 @@ def main() -> None:
             plants,
         )
         isolation(records(res / "glr-roc-mismatch"), lambda r: r["law"], plants)
+    # plain beside robust: the same samples; the diagnoser's stated uncertainty is the one change
+    both = {
+        c: res / f"glr-roc-mismatch{s}"
+        for c, s in (("plain", ""), ("robust", "-robust"))
+        if (res / f"glr-roc-mismatch{s}").is_dir()
+    }
+    fa_mm = {
+        c: records(res / f"glr-false-alarms-mismatch{s}")
+        for c, s in (("plain", ""), ("robust", "-robust"))
+        if (res / f"glr-false-alarms-mismatch{s}").is_dir()
+    }
+    all_plants = {**plants, "mass+15": "mass +15 %", "cg-aft-10": "c.g. 0.10 MAC aft"}
+    if "robust" in both:
+        fig, axes = plt.subplots(len(both), 3, figsize=(15, 4.6 * len(both)), squeeze=False)
+        for row, (config, folder) in enumerate(both.items()):
+            roc_arms(
+                records(folder),
+                HERE,
+                "",
+                f"GLR test ({config}) on mismatched plants",
+                lambda r: r["law"],
+                all_plants,
+                axes=axes[row],
+                tag=f"{config}: ",
+                extra_free=fa_mm.get(config),
+            )
+            if config == "robust":
+                isolation(records(folder), lambda r: r["law"], plants)
+        fig.suptitle(
+            "GLR test on mismatched plants, plain (top) and robust (bottom: model_uncertainty "
+            "lateral ±30 %, longitudinal ±35 %, control ±15 %, bias states); moderate air, losses "
+            "at 10 s, no manoeuvre, 3 seeds",
+            fontsize=10,
+        )
+        fig.tight_layout()
+        fig.savefig(HERE / "roc-mismatch-robust.png", dpi=110)
+        plt.close(fig)
+        mismatch_summary({c: records(f) for c, f in both.items()}, all_plants, fa_mm)
+    fa = {
+        c: res / f"glr-false-alarms{s}"
+        for c, s in (("plain", ""), ("robust", "-robust"))
+        if (res / f"glr-false-alarms{s}").is_dir()
+    }
+    if "robust" in fa:
+        false_alarms_compare({c: _unique_free(records(f)) for c, f in fa.items()}, HERE)
     if (res / "glr-npa-vs-assumed").is_dir():
         npa(records(res / "glr-npa-vs-assumed"))
 
