@@ -2,9 +2,12 @@
 
 ``python3 docs/fdi/roc.py RESULTS`` reads the records of the campaigns run into ``RESULTS/<name>``
 (``ftcsim campaign scenarios/campaigns/<name>.yaml --out RESULTS/<name>``: glr-roc,
-glr-false-alarms, glr-roc-kinds, glr-roc-mismatch, glr-npa-vs-assumed), prints the tables of
-docs/fdi.md and writes the figures ``roc-loss.png``, ``false-alarms.png``, ``roc-kinds.png``,
-``roc-mismatch.png`` beside this script.
+glr-false-alarms, glr-roc-kinds, glr-roc-mismatch, glr-npa-vs-assumed, and the robust
+configuration's glr-roc-mismatch-robust, glr-false-alarms-robust, glr-false-alarms-mismatch and
+glr-false-alarms-mismatch-robust), prints the tables of docs/fdi.md and writes the figures
+``roc-loss.png``, ``false-alarms.png``, ``roc-kinds.png``, ``roc-mismatch.png`` and, plain beside
+robust, ``roc-mismatch-robust.png`` and ``false-alarms-robust.png`` beside this script (or into
+``--figures DIR``). Each figure is drawn only from the campaigns present.
 
 Everything is read from each run's ``roc`` section (metrics.json: its first alarm at each stated
 rate λ, from the recorded alarm level; no run is flown again):
@@ -569,17 +572,22 @@ def main() -> None:
     """Print the tables and write the figures."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("results", type=Path, help="the folder holding the campaigns' output folders")
+    ap.add_argument(
+        "--figures", type=Path, default=HERE, help="where to write the figures (default: docs/fdi/)"
+    )
     args = ap.parse_args()
     res = args.results
+    out = args.figures
+    out.mkdir(parents=True, exist_ok=True)
     if (res / "glr-roc").is_dir():
         extra = res / "glr-false-alarms"
-        roc_loss(records(res / "glr-roc"), HERE, records(extra) if extra.is_dir() else [])
+        roc_loss(records(res / "glr-roc"), out, records(extra) if extra.is_dir() else [])
         isolation(records(res / "glr-roc"), lambda r: r["law"], {"": "loss"})
     if (res / "glr-roc-kinds").is_dir():
         kinds = {"": "rudder loss", "stuck": "rudder stuck 0.01 rad", "floating": "rudder floating"}
         roc_arms(
             records(res / "glr-roc-kinds"),
-            HERE,
+            out,
             "roc-kinds.png",
             "GLR test, rudder faults at 10 s, no manoeuvre: loss, stuck 0.01 rad, floating",
             lambda r: r["law"],
@@ -596,7 +604,7 @@ def main() -> None:
     if (res / "glr-roc-mismatch").is_dir():
         roc_arms(
             records(res / "glr-roc-mismatch"),
-            HERE,
+            out,
             "roc-mismatch.png",
             "GLR test on mismatched plants (moderate air, losses at 10 s, no manoeuvre)",
             lambda r: r["law"],
@@ -620,7 +628,7 @@ def main() -> None:
         for row, (config, folder) in enumerate(both.items()):
             roc_arms(
                 records(folder),
-                HERE,
+                out,
                 "",
                 f"GLR test ({config}) on mismatched plants",
                 lambda r: r["law"],
@@ -638,7 +646,7 @@ def main() -> None:
             fontsize=10,
         )
         fig.tight_layout()
-        fig.savefig(HERE / "roc-mismatch-robust.png", dpi=110)
+        fig.savefig(out / "roc-mismatch-robust.png", dpi=110)
         plt.close(fig)
         mismatch_summary({c: records(f) for c, f in both.items()}, all_plants, fa_mm)
     fa = {
@@ -647,7 +655,7 @@ def main() -> None:
         if (res / f"glr-false-alarms{s}").is_dir()
     }
     if "robust" in fa:
-        false_alarms_compare({c: _unique_free(records(f)) for c, f in fa.items()}, HERE)
+        false_alarms_compare({c: _unique_free(records(f)) for c, f in fa.items()}, out)
     if (res / "glr-npa-vs-assumed").is_dir():
         npa(records(res / "glr-npa-vs-assumed"))
 
