@@ -23,5 +23,5 @@ laws:
   - {label: mass+15, set: {mismatch.mass: {mass_scale: 1.15, Ixx_scale: 1.15, Iyy_scale: 1.15, Izz_scale: 1.15, Ixz_scale: 1.15}}}
   - {label: cg-aft-10, set: {mismatch.mass: {cg_shift_mac: 0.10}}}
 report:
-  metric: roc.rates.at_1000_per_h.first_alarm_s
+  metric: roc.rates.at_1000_per_h.exceedances
   worst: 3

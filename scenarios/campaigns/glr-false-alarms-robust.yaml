@@ -19,7 +19,7 @@ vary:
   - {path: mismatch.turbulence.severity, label: turbulence, dist: grid, values: [light, moderate, severe]}
   - {path: mismatch.seed, label: seed, dist: integers, low: 0, high: 2147483647}
 report:
-  metric: roc.rates.at_1000_per_h.first_alarm_s
+  metric: roc.rates.at_1000_per_h.exceedances
   worst: 3
   maps:
     - [turbulence, seed]
