@@ -140,6 +140,7 @@ def _axes_rates(ax, ylabel: str, ylog: bool = False) -> None:
 def _fa_panel(ax, groups: dict[str, list[dict]], colours: dict[str, str]) -> None:
     """Measured false-alarm rate (or its 95 % upper limit when none) against λ, with y = λ."""
     lam = np.array(ROC_RATES_PER_H)
+    unbounded = []
     for label, free in groups.items():
         meas, ucl = [], []
         for x in lam:
@@ -149,6 +150,18 @@ def _fa_panel(ax, groups: dict[str, list[dict]], colours: dict[str, str]) -> Non
         c = colours[label]
         ax.plot(lam, meas, "o-", color=c, label=f"{label}: measured")
         ax.plot(lam, ucl, "v:", color=c, alpha=0.7, label=f"{label}: 95 % upper limit")
+        if free and all(false_alarms(free, x)[1] <= 0 for x in lam):
+            unbounded.append(label)
+    if unbounded:  # every flight alarmed at its first evaluation: no time watched, no rate drawn
+        ax.text(
+            0.02,
+            0.98,
+            "alarm at every flight's first evaluation\n(rate unbounded, not drawn): "
+            + ", ".join(unbounded),
+            transform=ax.transAxes,
+            va="top",
+            fontsize=7,
+        )
     ax.plot(lam, lam, "k-", lw=1, label="stated rate (y = λ)")
     _axes_rates(ax, "false alarms per flight hour", ylog=True)
     ax.set_title("false alarms (fault-free flight)")
@@ -318,6 +331,7 @@ def roc_arms(
     for (arm, sev, _), cell in cells.items():
         pooled[(arm, sev)] += cell
     several_airs = len({k[1] for k in pooled}) > 1
+    drawn = [a for a in arm_names if any(k[0] == a for k in pooled)]  # arms with faulty flights
     top = 0.0
     for arm, sev in sorted(pooled, key=lambda k: (arm_names.index(k[0]), SEVERITIES.index(k[1]))):
         cell = pooled[(arm, sev)]
@@ -338,11 +352,12 @@ def roc_arms(
             if several_airs
             else f"{arms[arm]} ({len(cell)} flights: {', '.join(surfaces)} lost)"
         )
-        shift = (i - (len(arm_names) - 1) / 2.0) * 0.02  # coinciding curves drawn apart
+        j = drawn.index(arm)
+        shift = (j - (len(drawn) - 1) / 2.0) * 0.02  # coinciding curves drawn apart
         axes[0].plot(lam, np.array(pd) + shift, label=label, **kw)
         axes[1].plot(lam, med, label=label, **kw)
         top = max(top, float(np.nanmax(med)) if np.isfinite(med).any() else 0.0)
-    spread = (len(arm_names) - 1) / 2.0 * 0.02
+    spread = (len(drawn) - 1) / 2.0 * 0.02
     axes[0].set_title(
         f"{tag}detected within 15 s of the fault (curves offset ≤ ±{spread:.2g})", fontsize=10
     )
@@ -514,7 +529,7 @@ def false_alarms_compare(configs: dict[str, list[dict]], out: Path) -> None:
         }
         _fa_panel(ax, groups, {f"{sev} air": COLOURS[sev] for sev in SEVERITIES})
         ax.set_title(f"{config}: {len(free)} fault-free flights of 60 s, no manoeuvre")
-        ax.set_ylim(1e-3, 1e4)
+        ax.set_ylim(1e-3, 1e5)
         for label, g in groups.items():
             cells = " | ".join(_fa_cell(*false_alarms(g, x)) for x in lam)
             print(f"| {config} | {label} | {len(g)} | {cells} |")
