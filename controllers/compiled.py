@@ -638,6 +638,18 @@ def _eigenvalue_proof(Acl, S, Zc, wr, wi, lwork, iwork):  # pragma: no cover - c
 
 
 @numba.njit(cache=True, nogil=True)
+def _extrapolate(h, H0, H1, H2, T):  # pragma: no cover - compiled
+    """T = 3 T₋₁ − 3 T₋₂ + T₋₃ from three accepted solutions, 2 T₋₁ − T₋₂ from two."""
+    n = T.shape[0]
+    for i in range(n):
+        for j in range(n):
+            if h == 2:
+                T[i, j] = 2.0 * H0[i, j] - H1[i, j]
+            else:
+                T[i, j] = 3.0 * (H0[i, j] - H1[i, j]) + H2[i, j]
+
+
+@numba.njit(cache=True, nogil=True)
 def fpre_step(x, z, fpar, ipar, work, iwork, powers, index):  # pragma: no cover - compiled
     """One FPRE control step (module docstring); returns the status (0: accepted).
 
@@ -761,12 +773,7 @@ def fpre_step(x, z, fpar, ipar, work, iwork, powers, index):  # pragma: no cover
     res = res_last
     use_last = True
     if n_starts == 2:
-        for i in range(n):
-            for j in range(n):
-                if h == 2:
-                    T[i, j] = 2.0 * H0[i, j] - H1[i, j]
-                else:
-                    T[i, j] = 3.0 * (H0[i, j] - H1[i, j]) + H2[i, j]
+        _extrapolate(h, H0, H1, H2, T)
         res = _residual(A, Bh, T, V, TA, TB, Rm, norm_V)
         use_last = not res < res_last
     out[_OUT_START] = 0.0 if use_last else 1.0
@@ -779,12 +786,7 @@ def fpre_step(x, z, fpar, ipar, work, iwork, powers, index):  # pragma: no cover
             if n_starts == 2 or s_i > 0:
                 res = _residual(A, Bh, T, V, TA, TB, Rm, norm_V)
         elif s_i > 0:  # the extrapolation, after the last T's closed loop failed
-            for i in range(n):
-                for j in range(n):
-                    if h == 2:
-                        T[i, j] = 2.0 * H0[i, j] - H1[i, j]
-                    else:
-                        T[i, j] = 3.0 * (H0[i, j] - H1[i, j]) + H2[i, j]
+            _extrapolate(h, H0, H1, H2, T)
             res = _residual(A, Bh, T, V, TA, TB, Rm, norm_V)
         if ipar[_I_LU] != 0:
             break
