@@ -839,6 +839,7 @@ def fpre_step(x, z, fpar, ipar, work, iwork, powers, index):  # pragma: no cover
                 continue
             chords += 1
             refined += 1
+        newton = fresh  # a Newton step is not judged by the rate (from afar it need not halve)
         fresh = False
         _lyapunov_solve(Ji, Rm, X, b, d)
         for i in range(n):
@@ -851,7 +852,7 @@ def fpre_step(x, z, fpar, ipar, work, iwork, powers, index):  # pragma: no cover
             for i in range(n):
                 for j in range(n):
                     Tb[i, j] = T[i, j]
-        if not res <= rate * prev:  # slower than the rate (or diverging): stop this chord
+        if not newton and not res <= rate * prev:  # slower than the rate: stop this chord
             chords = max_refine
     out[_OUT_STEPS] = factors
     out[_OUT_REFINE] = refined

@@ -616,3 +616,16 @@ def test_an_accepted_answer_must_stabilize_even_from_a_kept_certificate():
     assert law.fallbacks == [STATUS[4]] and law.last_solution.method == "scipy"
     ref = FPRELaw(model, Q_out, R, "scipy")
     np.testing.assert_allclose(u, ref.control(x, z), rtol=0, atol=1e-12)
+
+
+def test_the_npa_iterates_handed_over_are_followed_without_fallbacks():
+    # After each Kleinman iterate is handed over (NPA) the start can be far from this CARE's
+    # solution: the Newton step from it need not halve the residual and must not be judged by
+    # the chord's rate (it was: the printed-model NPA case fell back 419 times in 60 s, 1 now)
+    from ftcsim.harness.loop.runner import run_scenario
+    from ftcsim.harness.scenario import load_scenario
+
+    sc = load_scenario(ROOT / "scenarios" / "clearance" / "tuned-npa-printed-model.yaml")
+    res = run_scenario(sc.model_copy(update={"duration_s": 25.0}), progress=False)
+    assert res.status == "ok"
+    assert len([e for e in res.events if e["kind"] == "fallback"]) <= 3
