@@ -666,13 +666,7 @@ def _pass_rate_section(groups: list[_Group], written: Written) -> list[str]:
             "|---|---|---|---|---|---|---|",
         ]
         for g, ref in pairs:
-            a = {r["sample"]: _passed(r) for r in g.records}
-            b = {r["sample"]: _passed(r) for r in ref.records}
-            common = sorted(set(a) & set(b))
-            both = sum(a[s] and b[s] for s in common)
-            only_a = sum(a[s] and not b[s] for s in common)
-            only_b = sum(b[s] and not a[s] for s in common)
-            neither = len(common) - both - only_a - only_b
+            both, only_a, only_b, neither = _pair_counts(g, ref)
             lines.append(
                 f"| {g.label} | {ref.label} | {both} | {only_a} | {only_b} | {neither} "
                 f"| {_mcnemar_p(only_a, only_b):.3g} |"
