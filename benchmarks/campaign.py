@@ -8,7 +8,7 @@ through :func:`ftcsim.harness.campaign.execute.run_campaign`, the code path of `
 - ``local_1_s``, ``local_2_s``: one and two local worker processes;
 - ``dask_2_s``: a LocalCluster of two single-threaded workers;
 - ``speedup_2_workers = local_1_s / local_2_s`` (target ≥ 1.8 on two free cores);
-- ``dask_over_local = dask_2_s / local_2_s`` (target ≤ 1.10);
+- ``dask_over_local = dask_2_s / local_2_s`` (target ≤ 1.05, issue 18);
 - ``runs_per_s``: runs per second with two local processes;
 - ``identical``: the three campaigns stored byte-identical records.
 
@@ -23,6 +23,12 @@ campaign:
   ``dask_speedup_fraction_of_ceiling = (local_1_s / dask_2_s) / ceiling_2_workers`` (Dask):
   how much of what the machine allows the campaign obtains;
 - ``cpu_dask_over_local = cpu_dask_2_s / cpu_local_2_s``: Dask's own overhead on that task.
+
+After each round's campaign and task, the first 8 runs are flown once more on each pool, each
+timed inside its worker (``run_in_*_ms``, ``run_cpu_in_*_ms``: medians over all rounds of the
+wall and of the run's own thread's CPU time): ``dask_run_over_local_run`` (wall) and
+``dask_run_cpu_over_local_run`` (CPU) say how much slower the same run is inside a Dask worker
+than inside a process-pool worker, apart from scheduling and transfers.
 
 With ``--thousand N`` (default 40; 0 skips it) the two-process pool flies N 60 s JSBSim runs of
 the hard case (the base scenario in light turbulence, engine 1 out and the rudder lost at 10 s,
@@ -59,6 +65,7 @@ import argparse
 import json
 import math
 import os
+import statistics
 import sys
 import tempfile
 import time
@@ -141,6 +148,19 @@ def _units_for(seconds: float) -> int:
         units *= 4
 
 
+def _timed_run(task: dict) -> tuple[float, float]:
+    """One run inside the worker: its wall and its own thread's CPU time (top-level: in workers).
+
+    The thread's CPU leaves out the worker's other threads (a Dask worker's event loop); the wall
+    counts the time they, and other processes, take the core or the GIL from it.
+    """
+    from ftcsim.harness.campaign.execute import run_record
+
+    t0, c0 = time.perf_counter(), time.thread_time()
+    run_record(task)
+    return time.perf_counter() - t0, time.thread_time() - c0
+
+
 def _code_of(_: int) -> str:
     """The folder of the harness a worker imported (top-level: it runs in workers)."""
     import ftcsim.harness
@@ -184,6 +204,13 @@ class _Pool:
         results = {futures[f]: f.result() for f in self.pool.as_completed(futures)}
         wall = time.perf_counter() - t0
         return wall, [results[i] for i in range(items)]
+
+    def run_times(self, tasks: list[dict]) -> list[tuple[float, float]]:
+        """Each task's (wall, thread CPU) inside a worker, submitted as the campaign submits."""
+        submit = self.pool.submit
+        futures = {submit(_timed_run, t, key=f"timed-{i}"): i for i, t in enumerate(tasks)}
+        times = {futures[f]: f.result() for f in self.pool.as_completed(futures)}
+        return [times[i] for i in range(len(tasks))]
 
     def close(self) -> None:
         self.handle.close()
@@ -259,6 +286,7 @@ def main() -> None:
     names = ("local_1", "local_2", "dask_2")
     wall = {n: [] for n in names}
     cpu = {n: [] for n in names}
+    inside = {n: [] for n in names}  # (wall, thread CPU) of probe runs timed inside the workers
     loads = []  # the 1-min load average after each round
     records, results, plants = [], [], {}  # records and results: one per pool and round
     thousand: dict = {}
@@ -267,6 +295,9 @@ def main() -> None:
         path = _campaign(tmp, args.samples)
         lc = load_campaign(path)
         items = len(lc.runs)
+        from ftcsim.harness.campaign.execute import task_for
+
+        probe = [task_for(lc, spec) for spec in lc.runs[:8]]  # timed inside workers each round
         openers = (lambda: LocalPool(1), lambda: LocalPool(2), lambda: DaskPool(local_workers=2))
         pools = dict(zip(names, (_Pool(lc, o) for o in openers), strict=True))
         units = None
@@ -277,6 +308,7 @@ def main() -> None:
                     if units is None:  # one item lasts as long as a mean run of one process
                         units = _units_for(w / items)
                     c, res = pool.cpu(units, items)
+                    inside[name].extend(pool.run_times(probe))
                     wall[name].append(w)
                     cpu[name].append(c)
                     records.append(rec)
@@ -315,6 +347,10 @@ def main() -> None:
         "speedup_fraction_of_ceiling": speedup / ceiling,
         "dask_speedup_fraction_of_ceiling": (best["local_1"] / best["dask_2"]) / ceiling,
         "cpu_dask_over_local": best_cpu["dask_2"] / best_cpu["local_2"],
+        **{f"run_in_{n}_ms": 1e3 * statistics.median(w for w, _ in inside[n]) for n in names},
+        **{f"run_cpu_in_{n}_ms": 1e3 * statistics.median(c for _, c in inside[n]) for n in names},
+        "dask_run_over_local_run": _median_ratio(inside["dask_2"], inside["local_2"], 0),
+        "dask_run_cpu_over_local_run": _median_ratio(inside["dask_2"], inside["local_2"], 1),
         **{f"runs_per_core_s_{p}_60s": r["runs_per_core_s"] for p, r in plants.items()},
         "plant_runs": plants,
         "jsbsim_hard_60s_s_per_1000_runs_2_workers": thousand.get("s_per_1000_runs"),
@@ -349,6 +385,11 @@ def _round_ratios(wall: dict, cpu: dict) -> dict:
     }
 
 
+def _median_ratio(a: list, b: list, k: int) -> float:
+    """The median of ``a``'s k-th times over the median of ``b``'s (the same probe tasks)."""
+    return statistics.median(x[k] for x in a) / statistics.median(x[k] for x in b)
+
+
 def _all_equal(items: list) -> bool:
     return all(x == items[0] for x in items)
 
@@ -365,8 +406,12 @@ def _show(out: dict) -> None:
     print(f"  ceiling_2_workers   = {out['ceiling_2_workers']:.3f}  (pure-CPU task)")
     print(f"  speedup_fraction_of_ceiling      = {out['speedup_fraction_of_ceiling']:.3f}")
     print(f"  dask_speedup_fraction_of_ceiling = {out['dask_speedup_fraction_of_ceiling']:.3f}")
-    print(f"  dask_over_local     = {out['dask_over_local']:.3f}  (target <= 1.10)")
+    print(f"  dask_over_local     = {out['dask_over_local']:.3f}  (target <= 1.05)")
     print(f"  cpu_dask_over_local = {out['cpu_dask_over_local']:.3f}")
+    print(f"  a run inside a worker (median of {len(out['rounds']['wall_s']['local_1']) * 8}): "
+          f"local {out['run_in_local_2_ms']:.1f} ms, Dask {out['run_in_dask_2_ms']:.1f} ms; "
+          f"dask_run_over_local_run = {out['dask_run_over_local_run']:.3f} (wall), "
+          f"{out['dask_run_cpu_over_local_run']:.3f} (its thread's CPU)")  # fmt: skip
     print(f"  runs_per_s          = {out['runs_per_s']:.2f}")
     for plant, r in out["plant_runs"].items():
         print(f"  runs_per_core_s_{plant}_60s = {r['runs_per_core_s']:.2f}  ({r['runs']} runs, "

@@ -165,6 +165,10 @@ class _InlinePool:
     """A pool that flies each run at once in this process (so a monkeypatch reaches the runs)."""
 
     description, workers = "this process", 1
+    batch_budget_s = None
+
+    def batch_sizes(self, n):
+        return [1] * n
 
     def submit(self, fn, *args, key=None):
         import concurrent.futures as cf

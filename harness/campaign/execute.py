@@ -31,6 +31,7 @@ from ftcsim.harness.runtime.project import code_version  # recorded in the manif
 
 __all__ = [
     "run_record",
+    "run_records",
     "task_for",
     "verdict_of",
     "manifest_of",
@@ -92,6 +93,22 @@ def run_record(task: dict) -> dict:
         ``reason``, ``verdict``, ``reasons`` and ``metrics`` (as metrics.json).
     """
     return fly(task)[0]
+
+
+def run_records(tasks: list[dict], budget_s: float) -> list[dict]:
+    """Fly ``tasks`` in order until ``budget_s`` of wall time is spent (top-level: in workers).
+
+    A batch for a pool whose per-task cost is not small beside a run (a Dask cluster's round
+    trip): it returns the records of the runs it flew, at least one; the caller submits the
+    rest again. An interrupted batch loses at most about ``budget_s`` of finished runs.
+    """
+    t0 = time.perf_counter()
+    records = []
+    for task in tasks:
+        records.append(run_record(task))
+        if time.perf_counter() - t0 >= budget_s:
+            break
+    return records
 
 
 def fly(task: dict) -> tuple[dict, Any]:
@@ -225,29 +242,47 @@ def run_campaign(
         dynamic_ncols=True,
     )
     try:
-        futures = {
-            pool.submit(run_record, task_for(lc, spec), key=f"{lc.digest[:8]}-{spec.id}"): spec
-            for spec in missing
-        }
-        for fut in pool.as_completed(futures):
-            spec = futures[fut]
-            try:
-                record = fut.result()
-            except Exception as exc:  # the worker, not the run: nothing to store, rerun retries
-                outcome.lost.append((spec.id, f"{type(exc).__name__}: {exc}"))
-                if _pool_broken(exc):
-                    outcome.lost.extend(
-                        (s.id, "the pool broke") for f, s in futures.items() if not f.done()
-                    )
-                    break
-                continue
-            store.write(record)
-            outcome.ran += 1
-            rate.add(record)
-            bar.set_postfix_str(rate.text(), refresh=False)
-            bar.update(1)
-            if on_record is not None:
-                on_record(record)
+        futures: dict[Any, list[RunSpec]] = {}  # future -> the runs of its batch
+
+        def submit(batch: list[RunSpec]) -> None:
+            key = f"{lc.digest[:8]}-{batch[0].id}"
+            if pool.batch_budget_s is None:  # one run a task
+                futures[pool.submit(run_record, task_for(lc, batch[0]), key=key)] = batch
+            else:
+                tasks = [task_for(lc, spec) for spec in batch]
+                futures[pool.submit(run_records, tasks, pool.batch_budget_s, key=key)] = batch
+
+        start = 0
+        for size in pool.batch_sizes(len(missing)):
+            submit(missing[start : start + size])
+            start += size
+        broken = False
+        while futures and not broken:  # a pass over the batches in flight; new ones next pass
+            for fut in pool.as_completed(list(futures)):
+                batch = futures.pop(fut)
+                try:
+                    result = fut.result()
+                except Exception as exc:  # the worker, not the run: nothing stored, rerun retries
+                    outcome.lost.extend((s.id, f"{type(exc).__name__}: {exc}") for s in batch)
+                    if _pool_broken(exc):
+                        outcome.lost.extend(
+                            (s.id, "the pool broke") for b in futures.values() for s in b
+                        )
+                        broken = True
+                        break
+                    continue
+                records = [result] if pool.batch_budget_s is None else result
+                rest = batch[len(records) :]  # the batch's budget ran out before these
+                for i in range(0, len(rest), len(records)):  # batches of what fitted the budget
+                    submit(rest[i : i + len(records)])
+                for record in records:
+                    store.write(record)
+                    outcome.ran += 1
+                    rate.add(record)
+                    bar.set_postfix_str(rate.text(), refresh=False)
+                    bar.update(1)
+                    if on_record is not None:
+                        on_record(record)
     except (KeyboardInterrupt, Interrupted):  # Ctrl-C, or the CLI's SIGINT/SIGTERM
         bar.close()
         pools.close(cancel=True)

@@ -12,6 +12,7 @@ by hand: scheduling, retries of lost workers and transfers are the executor's.
 from __future__ import annotations
 
 import concurrent.futures as cf
+import math
 import os
 from collections.abc import Callable, Iterable, Iterator
 from typing import Any, Protocol
@@ -19,7 +20,7 @@ from typing import Any, Protocol
 from ftcsim.harness.runtime.errors import InputError
 from ftcsim.harness.runtime.workers import _call, _init_worker, _stop
 
-__all__ = ["Pool", "LocalPool", "DaskPool", "PoolHandle", "open_pool"]
+__all__ = ["Pool", "LocalPool", "DaskPool", "PoolHandle", "open_pool", "LOCAL_CLUSTER_CONFIG"]
 
 
 class Pool(Protocol):
@@ -27,6 +28,13 @@ class Pool(Protocol):
 
     description: str
     workers: int
+    #: None: a campaign submits one run a task; otherwise runs in batches, each flown until this
+    #: much wall time is spent (:func:`ftcsim.harness.campaign.execute.run_records`)
+    batch_budget_s: float | None
+
+    def batch_sizes(self, n: int) -> list[int]:
+        """The sizes of the batches in which a campaign first submits ``n`` runs."""
+        ...
 
     def submit(self, fn: Callable[..., Any], *args: Any, key: str | None = None) -> Any:
         """Start ``fn(*args)``; return a future."""
@@ -54,6 +62,8 @@ class LocalPool:
         Number of processes.
     """
 
+    batch_budget_s = None  # a process pool's round trip is ~0.1 ms: one run a task
+
     def __init__(self, workers: int) -> None:
         self.workers = workers
         self.description = f"{workers} local process{'es' if workers != 1 else ''}"
@@ -62,6 +72,10 @@ class LocalPool:
         self._ex = cf.ProcessPoolExecutor(
             max_workers=workers, initializer=_init_worker, initargs=(os.getpid(),)
         )
+
+    def batch_sizes(self, n: int) -> list[int]:
+        """One run a task."""
+        return [1] * n
 
     def submit(self, fn: Callable[..., Any], *args: Any, key: str | None = None) -> cf.Future:
         """Start ``fn(*args)`` in a worker process."""
@@ -84,6 +98,33 @@ class LocalPool:
             self._ex.shutdown(wait=True)
 
 
+#: What a LocalCluster started here changes of dask.distributed's defaults. A worker runs its
+#: task in a thread beside its event loop, and every periodic callback of that loop takes the GIL
+#: from the run, a pure-Python loop: the statistical profiler walks the run's stack every 10 ms
+#: (for the dashboard's profile page, and this cluster has no dashboard), the tick that watches
+#: the loop's own latency fires every 20 ms, the system monitor every 0.5 s and the nanny's
+#: memory monitor every 0.1 s. Measured (``benchmarks/campaign.py``, 24 runs of 0.13 s on two
+#: workers): the run's own thread spent ~10 % more CPU time inside a default worker than in a
+#: process-pool worker, and the worker's other threads another ~5 %. Off, or slowed to what a
+#: campaign of runs of a second or more needs, they cost about 2 %. A cluster the user starts
+#: (``--scheduler``) keeps its own settings: ``docs/campaigns.md`` says which to set there.
+LOCAL_CLUSTER_CONFIG: dict[str, Any] = {
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.tick.interval": "500ms",
+    "distributed.admin.system-monitor.interval": "2s",
+    "distributed.worker.memory.monitor-interval": "1s",
+}
+
+
+#: A Dask task's round trip costs its submitter and its worker about 10 ms of CPU on the 2-core VM
+#: (scheduler, client and worker comms; measured beside runs of 0.1-0.2 s, see the README): a
+#: campaign hands a cluster up to MAX_BATCH runs a task, each batch flown until BATCH_BUDGET_S of
+#: wall time is spent. Longer runs go one a task; an interrupt loses at most about a budget's
+#: worth of finished runs per worker.
+MAX_BATCH = 8
+BATCH_BUDGET_S = 1.0
+
+
 class DaskPool:
     """A dask.distributed cluster: a running scheduler, or a LocalCluster started here.
 
@@ -96,17 +137,19 @@ class DaskPool:
     """
 
     def __init__(self, address: str | None = None, local_workers: int | None = None) -> None:
+        import dask
         from distributed import Client, LocalCluster
 
         self._cluster = None
         if local_workers is not None:
-            self._cluster = LocalCluster(
-                n_workers=local_workers,
-                threads_per_worker=1,  # the runs are CPU-bound Python: one per process
-                processes=True,
-                dashboard_address=None,
-                silence_logs=40,  # logging.ERROR
-            )
+            with dask.config.set(LOCAL_CLUSTER_CONFIG):  # the nannies hand it to their workers
+                self._cluster = LocalCluster(
+                    n_workers=local_workers,
+                    threads_per_worker=1,  # the runs are CPU-bound Python: one per process
+                    processes=True,
+                    dashboard_address=None,
+                    silence_logs=40,  # logging.ERROR
+                )
             self._client = Client(self._cluster)
             self.description = f"a Dask LocalCluster of {local_workers} workers"
         else:
@@ -117,6 +160,21 @@ class DaskPool:
             self.description = f"the Dask scheduler at {address}"
         info = self._client.scheduler_info(n_workers=-1)
         self.workers = sum(w.get("nthreads", 1) for w in info.get("workers", {}).values()) or 1
+
+    batch_budget_s = BATCH_BUDGET_S
+
+    def batch_sizes(self, n: int) -> list[int]:
+        """Guided self-scheduling (Polychronopoulos & Kuck 1987), at most :data:`MAX_BATCH`.
+
+        Each batch takes 1/(2 × workers) of the runs not yet given out, so the batches shrink
+        towards the end and the last ones, single runs, even out the workers' finishing times.
+        """
+        sizes, left = [], n
+        while left:
+            size = min(MAX_BATCH, max(1, math.ceil(left / (2 * self.workers))))
+            sizes.append(size)
+            left -= size
+        return sizes
 
     def submit(self, fn: Callable[..., Any], *args: Any, key: str | None = None) -> Any:
         """Start ``fn(*args)`` on the cluster (``key`` names the task on the dashboard)."""

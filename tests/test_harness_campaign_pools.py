@@ -1,0 +1,150 @@
+"""The pools: a LocalCluster started here runs its workers without the dashboard's samplers."""
+
+from __future__ import annotations
+
+import itertools
+
+import pytest
+
+pytest.importorskip("distributed")
+
+
+def _worker_settings(_: int) -> dict:
+    """What the worker this runs in was configured with, and which periodic callbacks it runs."""
+    import dask
+    from distributed import get_worker
+
+    return {
+        "profile": dask.config.get("distributed.worker.profile.enabled"),
+        "tick": dask.config.get("distributed.admin.tick.interval"),
+        "callbacks": sorted(get_worker().periodic_callbacks),
+    }
+
+
+def test_a_local_cluster_started_here_has_no_profiler_and_slow_ticks_in_its_workers():
+    """The statistical profiler (every 10 ms) and the 20 ms tick take the GIL from the runs."""
+    from ftcsim.harness.campaign.pools import LOCAL_CLUSTER_CONFIG, DaskPool
+
+    pool = DaskPool(local_workers=1)
+    try:
+        (got,) = pool.map(_worker_settings, [0])
+    finally:
+        pool.close()
+    assert got["profile"] is False
+    assert got["tick"] == LOCAL_CLUSTER_CONFIG["distributed.admin.tick.interval"]
+    assert "profile" not in got["callbacks"] and "profile-cycle" not in got["callbacks"]
+    assert "heartbeat" in got["callbacks"]  # the worker still reports to its scheduler
+
+
+def test_the_settings_stay_with_the_local_cluster():
+    """The submitting process's own dask configuration is left as it was."""
+    import dask
+
+    from ftcsim.harness.campaign.pools import DaskPool
+
+    before = dask.config.get("distributed.worker.profile.enabled")
+    pool = DaskPool(local_workers=1)
+    pool.close()
+    assert dask.config.get("distributed.worker.profile.enabled") == before
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 7, 24, 96, 1000])
+@pytest.mark.parametrize("workers", [1, 2, 5])
+def test_a_clusters_batches_cover_the_runs_once_and_shrink_to_single_runs(n, workers):
+    """Guided self-scheduling: each batch 1/(2w) of what is left, capped; the tail single runs."""
+    from ftcsim.harness.campaign.pools import MAX_BATCH, DaskPool
+
+    pool = DaskPool.__new__(DaskPool)  # the sizes need only the worker count
+    pool.workers = workers
+    sizes = pool.batch_sizes(n)
+    assert sum(sizes) == n and min(sizes) >= 1 and max(sizes) <= MAX_BATCH
+    assert all(a >= b for a, b in itertools.pairwise(sizes))  # never growing
+    left = n
+    for size in sizes:  # each the guided share of what was left when it was given out
+        assert size == min(MAX_BATCH, -(-left // (2 * workers)))
+        left -= size
+    assert sizes.count(1) >= min(n, workers)  # the last round: a single run for every worker
+
+
+class _BatchingPool:
+    """A pool that flies each task at once here, and hands campaigns batches as a cluster does."""
+
+    description, workers = "this process, in batches", 2
+
+    def __init__(self, budget_s, sizes):
+        self.batch_budget_s, self._sizes, self.tasks = budget_s, sizes, []
+
+    def batch_sizes(self, n):
+        assert sum(self._sizes) == n
+        return self._sizes
+
+    def submit(self, fn, *args, key=None):
+        import concurrent.futures as cf
+
+        self.tasks.append(len(args[0]) if isinstance(args[0], list) else 1)
+        fut = cf.Future()
+        fut.set_result(fn(*args))
+        return fut
+
+    def as_completed(self, futures):
+        return iter(list(futures))
+
+    def map(self, fn, iterable):
+        return [fn(x) for x in iterable]
+
+    def close(self, cancel=False):
+        pass
+
+
+def _records(folder):
+    return {p.name: p.read_bytes() for p in sorted((folder / "records").glob("*.json"))}
+
+
+@pytest.fixture(scope="module")
+def one_a_task(tmp_path_factory):
+    """The campaign's records flown one run a task, and its loaded campaign."""
+    from campaign_helpers import write_campaign
+
+    from ftcsim.harness.campaign.execute import manifest_of, run_campaign
+    from ftcsim.harness.campaign.pools import LocalPool, PoolHandle
+    from ftcsim.harness.campaign.spec import load_campaign
+    from ftcsim.harness.campaign.store import CampaignStore
+
+    folder = tmp_path_factory.mktemp("batches")
+    path = write_campaign(folder, sampling={"method": "lhs", "n": 3, "seed": 11},
+                          vary=[{"path": "faults[0].eta", "dist": "uniform", "low": 0.0, "high": 0.6}])  # fmt: skip
+    lc = load_campaign(path)
+    store = CampaignStore(folder / "one")
+    store.create(manifest_of(lc, path))
+    pool = LocalPool.__new__(LocalPool)  # its batching only: the runs are flown inline below
+    inline = _BatchingPool(None, [1] * len(lc.runs))
+    inline.batch_budget_s = pool.batch_budget_s
+    outcome = run_campaign(lc, store, PoolHandle(lambda: inline), progress=False)
+    assert outcome.ran == len(lc.runs) == 6 and inline.tasks == [1] * 6
+    return lc, path, _records(folder / "one")
+
+
+@pytest.mark.parametrize(
+    ("budget_s", "sizes", "tasks"),
+    [
+        (1e9, [4, 2], [4, 2]),  # each batch flown whole
+        (0.0, [4, 2], [4, 2, 1, 1, 1, 1]),  # one run each: the rest again, one a task
+        (0.0, [6], [6, 1, 1, 1, 1, 1]),
+    ],
+)
+def test_batched_runs_store_each_record_once_as_flown_one_a_task(
+    one_a_task, tmp_path, budget_s, sizes, tasks
+):
+    """A batch whose budget runs out gives back the rest, batched by what fitted; same records."""
+    from ftcsim.harness.campaign.execute import manifest_of, run_campaign
+    from ftcsim.harness.campaign.pools import PoolHandle
+    from ftcsim.harness.campaign.store import CampaignStore
+
+    lc, path, reference = one_a_task
+    store = CampaignStore(tmp_path / "batched")
+    store.create(manifest_of(lc, path))
+    pool = _BatchingPool(budget_s, sizes)
+    outcome = run_campaign(lc, store, PoolHandle(lambda: pool), progress=False)
+    assert outcome.ran == 6 and not outcome.lost
+    assert pool.tasks == tasks
+    assert _records(tmp_path / "batched") == reference
