@@ -4,10 +4,13 @@
 (``ftcsim campaign scenarios/campaigns/<name>.yaml --out RESULTS/<name>``: glr-roc,
 glr-false-alarms, glr-roc-kinds, glr-roc-mismatch, glr-npa-vs-assumed, and the robust
 configuration's glr-roc-mismatch-robust, glr-false-alarms-robust, glr-false-alarms-mismatch and
-glr-false-alarms-mismatch-robust), prints the tables of docs/fdi.md and writes the figures
-``roc-loss.png``, ``false-alarms.png``, ``roc-kinds.png``, ``roc-mismatch.png`` and, plain beside
-robust, ``roc-mismatch-robust.png`` and ``false-alarms-robust.png`` beside this script (or into
-``--figures DIR``). Each figure is drawn only from the campaigns present.
+glr-false-alarms-mismatch-robust; over hours, glr-false-alarms-long and
+glr-false-alarms-mismatch-robust-long; glr-roc-robust and glr-roc-kinds-robust), prints the tables
+of docs/fdi.md and writes the figures ``roc-loss.png``, ``false-alarms.png``, ``roc-kinds.png``,
+``roc-mismatch.png``, plain beside robust ``roc-mismatch-robust.png`` and
+``false-alarms-robust.png``, ``false-alarms-long.png``, and ``roc-loss-robust.png`` and
+``roc-kinds-robust.png``, beside this script (or into ``--figures DIR``). Each figure is drawn
+only from the campaigns present.
 
 Everything is read from each run's ``roc`` section (metrics.json: its first alarm at each stated
 rate λ, from the recorded alarm level; no run is flown again):
@@ -180,14 +183,16 @@ OFFSET = {
 }
 
 
-def roc_loss(runs: list[dict], out: Path, free_runs: list[dict]) -> None:
+def roc_loss(runs: list[dict], out: Path, free_runs: list[dict], tag: str = "") -> None:
     """Figures and tables: losses of each surface (η 0 and 0.5) in each air; the false alarms.
 
     The false alarms pool the campaign's fault-free flights with ``free_runs`` (glr-false-alarms).
+    ``tag`` names the configuration (``-robust``): ``roc-loss{tag}.png``; the false-alarm figure
+    is drawn for the plain test only (the robust one's is ``false-alarms-robust.png``).
     """
     lam = np.array(ROC_RATES_PER_H)
     fig, axes = plt.subplots(2, 3, figsize=(15, 8.5), sharex=True)
-    print("\n#### Losses, no manoeuvre (glr-roc)\n")
+    print(f"\n#### Losses, no manoeuvre (glr-roc{tag})\n")
     shown = (0.001, 1.0, 100.0, 1000.0)
     head = " | ".join(f"λ = {x:g}/h" for x in shown)
     print(f"| air | fault | {head} |")
@@ -249,13 +254,14 @@ def roc_loss(runs: list[dict], out: Path, free_runs: list[dict]) -> None:
         axes[1, col].set_ylim(0, 15)
     axes[0, 0].legend(fontsize=8, loc="center left")
     fig.suptitle(
-        "GLR test, losses at 10 s with no manoeuvre (exact plant, filter designed for moderate "
+        f"GLR test{' (robust)' if tag else ''}, losses at 10 s with no manoeuvre (exact plant, "
+        "filter designed for moderate "
         "air, 4 seeds per cell; a run whose first alarm precedes the fault is no detection; "
         "coinciding curves offset by up to ±0.025)",
         fontsize=10,
     )
     fig.tight_layout()
-    fig.savefig(out / "roc-loss.png", dpi=110)
+    fig.savefig(out / f"roc-loss{tag}.png", dpi=110)
     plt.close(fig)
 
     free = _unique_free(runs) + _unique_free(free_runs)
@@ -263,15 +269,16 @@ def roc_loss(runs: list[dict], out: Path, free_runs: list[dict]) -> None:
         f"{sev} air": [r for r in free if r["values"]["mismatch.turbulence.severity"] == sev]
         for sev in SEVERITIES
     }
-    fig, ax = plt.subplots(figsize=(7.5, 5.5))
-    _fa_panel(ax, groups, {f"{sev} air": COLOURS[sev] for sev in SEVERITIES})
-    ax.set_title(
-        f"GLR test, fault-free flight ({sum(len(g) for g in groups.values())} flights, "
-        "no manoeuvre)"
-    )
-    fig.tight_layout()
-    fig.savefig(out / "false-alarms.png", dpi=110)
-    plt.close(fig)
+    if not tag:
+        fig, ax = plt.subplots(figsize=(7.5, 5.5))
+        _fa_panel(ax, groups, {f"{sev} air": COLOURS[sev] for sev in SEVERITIES})
+        ax.set_title(
+            f"GLR test, fault-free flight ({sum(len(g) for g in groups.values())} flights, "
+            "no manoeuvre)"
+        )
+        fig.tight_layout()
+        fig.savefig(out / "false-alarms.png", dpi=110)
+        plt.close(fig)
     print("\nFalse alarms (each fault-free flight once):\n")
     print("| air | flights | " + " | ".join(f"λ = {x:g}/h" for x in lam) + " |")
     print("|---|---|" + "---|" * len(lam))
@@ -583,6 +590,71 @@ def mismatch_summary(
             print(f"| {config} | {label} | " + " | ".join(fa) + " | " + " | ".join(det) + " |")
 
 
+def exceedances(free_runs: list[dict], lam: float) -> tuple[int, float]:
+    """(evaluations whose level is below λ, hours watched) over fault-free runs.
+
+    Counted over each run's whole fault-free part as flown (set for its own, smallest rate): the
+    hours are those watched at that rate. The union bound gives the count a mean of at most λ T.
+    """
+    n, hours = 0, 0.0
+    for r in free_runs:
+        o, own = _rate(r, lam), _rate(r, r["metrics"]["roc"]["stated_per_h"])
+        if o is None or own is None:
+            continue
+        n += o["exceedances"]
+        hours += own["at_risk_s"] / 3600.0
+    return n, hours
+
+
+def _poisson_p(n: int, mean: float) -> float:
+    """P(N >= n) for N Poisson with ``mean``: small when n is more than the mean allows."""
+    return float(scipy.stats.poisson.sf(n - 1, mean)) if n > 0 else 1.0
+
+
+def long_flight(groups: dict[str, dict[str, list[dict]]], out: Path) -> None:
+    """``false-alarms-long.png`` and its table: hours of fault-free flight, each rate tested.
+
+    ``groups``: configuration -> (label -> fault-free runs). For each stated rate λ: the false
+    first alarms n in the hours watched T (Garwood's 95 % upper limit), and the evaluations
+    below λ against the union bound's mean λ T with the one-sided Poisson p-value of the count
+    (p < 0.05: the count is more than a rate of λ allows, at 95 % confidence).
+    """
+    lam = np.array(ROC_RATES_PER_H)
+    fig, axes = plt.subplots(1, len(groups), figsize=(7 * len(groups), 5.5), sharey=True)
+    axes = np.atleast_1d(axes)
+    print("\n#### False alarms over hours of fault-free flight (glr-false-alarms-long, "
+          "glr-false-alarms-mismatch-robust-long)\n")  # fmt: skip
+    print("| configuration | flights | λ (per h) | first alarms n in T h (95 % UCL per h) | "
+          "evaluations below λ | union bound λT | p (count ≥ observed at λT) |")  # fmt: skip
+    print("|---|---|---|---|---|---|---|")
+    for ax, (config, by_label) in zip(axes, groups.items(), strict=True):
+        colours = dict(zip(by_label, ("tab:green", "tab:orange", "tab:purple", "tab:blue"),
+                           strict=False))  # fmt: skip
+        _fa_panel(ax, by_label, colours)
+        for label, free in by_label.items():
+            e = [exceedances(free, x) for x in lam]
+            ax.plot(lam, [n / h if n else np.nan for n, h in e], "x--", color=colours[label],
+                    alpha=0.6, label=f"{label}: evaluations below λ per hour")  # fmt: skip
+            for x, (ne, he) in zip(lam, e, strict=True):
+                n, h = false_alarms(free, x)
+                print(f"| {config}, {label} | {len(free)} | {x:g} | {_fa_cell(n, h)} | {ne} | "
+                      f"{x * he:.3g} | {_poisson_p(ne, x * he):.3g} |")  # fmt: skip
+        hours = sum(exceedances(f, lam[0])[1] for f in by_label.values())
+        ax.set_title(f"{config}: {sum(map(len, by_label.values()))} fault-free flights, "
+                     f"{hours:.2f} h watched")  # fmt: skip
+        ax.set_ylim(1e-3, 1e5)
+        ax.legend(fontsize=6, loc="upper left")
+    fig.suptitle(
+        "GLR test over hours of fault-free flight (600 s flights, no manoeuvre): first alarms "
+        "and evaluations below λ, per hour, against the stated rate λ\n(no solid line where no "
+        "alarm was raised: the dotted line is then the 95 % upper limit)",
+        fontsize=10,
+    )
+    fig.tight_layout()
+    fig.savefig(out / "false-alarms-long.png", dpi=110)
+    plt.close(fig)
+
+
 def main() -> None:
     """Print the tables and write the figures."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -598,17 +670,22 @@ def main() -> None:
         extra = res / "glr-false-alarms"
         roc_loss(records(res / "glr-roc"), out, records(extra) if extra.is_dir() else [])
         isolation(records(res / "glr-roc"), lambda r: r["law"], {"": "loss"})
-    if (res / "glr-roc-kinds").is_dir():
-        kinds = {"": "rudder loss", "stuck": "rudder stuck 0.01 rad", "floating": "rudder floating"}
-        roc_arms(
-            records(res / "glr-roc-kinds"),
-            out,
-            "roc-kinds.png",
-            "GLR test, rudder faults at 10 s, no manoeuvre: loss, stuck 0.01 rad, floating",
-            lambda r: r["law"],
-            kinds,
-        )
-        isolation(records(res / "glr-roc-kinds"), lambda r: r["law"], kinds)
+    if (res / "glr-roc-robust").is_dir():  # the robust configuration, the same samples
+        roc_loss(records(res / "glr-roc-robust"), out, [], tag="-robust")
+        isolation(records(res / "glr-roc-robust"), lambda r: r["law"], {"": "loss"})
+    kinds = {"": "rudder loss", "stuck": "rudder stuck 0.01 rad", "floating": "rudder floating"}
+    for tag in ("", "-robust"):
+        if (res / f"glr-roc-kinds{tag}").is_dir():
+            roc_arms(
+                records(res / f"glr-roc-kinds{tag}"),
+                out,
+                f"roc-kinds{tag}.png",
+                f"GLR test{' (robust)' if tag else ''}, rudder faults at 10 s, no manoeuvre: "
+                "loss, stuck 0.01 rad, floating",
+                lambda r: r["law"],
+                kinds,
+            )
+            isolation(records(res / f"glr-roc-kinds{tag}"), lambda r: r["law"], kinds)
     plants = {
         "": "nominal plant",
         "lateral-30": "lateral −30 %",
@@ -671,6 +748,21 @@ def main() -> None:
     }
     if "robust" in fa:
         false_alarms_compare({c: _unique_free(records(f)) for c, f in fa.items()}, out)
+    long = {}
+    if (res / "glr-false-alarms-long").is_dir():
+        free = _unique_free(records(res / "glr-false-alarms-long"))
+        long["plain, nominal plant"] = {
+            f"{sev} air": [r for r in free if r["values"]["mismatch.turbulence.severity"] == sev]
+            for sev in ("light", "moderate")
+        }
+    if (res / "glr-false-alarms-mismatch-robust-long").is_dir():
+        free = _unique_free(records(res / "glr-false-alarms-mismatch-robust-long"))
+        long["robust, moderate air"] = {
+            "nominal plant": [r for r in free if r["law"] == ""],
+            "six mismatch sets, pooled": [r for r in free if r["law"] != ""],
+        }
+    if long:
+        long_flight(long, out)
     if (res / "glr-npa-vs-assumed").is_dir():
         npa(records(res / "glr-npa-vs-assumed"))
 

@@ -103,11 +103,13 @@ class LocalPool:
 #: from the run, a pure-Python loop: the statistical profiler walks the run's stack every 10 ms
 #: (for the dashboard's profile page, and this cluster has no dashboard), the tick that watches
 #: the loop's own latency fires every 20 ms, the system monitor every 0.5 s and the nanny's
-#: memory monitor every 0.1 s. Measured (``benchmarks/campaign.py``, 24 runs of 0.13 s on two
-#: workers): the run's own thread spent ~10 % more CPU time inside a default worker than in a
-#: process-pool worker, and the worker's other threads another ~5 %. Off, or slowed to what a
-#: campaign of runs of a second or more needs, they cost about 2 %. A cluster the user starts
-#: (``--scheduler``) keeps its own settings: ``docs/campaigns.md`` says which to set there.
+#: memory monitor every 0.1 s. Measured on the 2-core VM (48 runs of 0.12 s, each timed inside
+#: its worker as ``benchmarks/campaign.py``'s ``run_in_*`` are): in a default worker the run's
+#: own thread spent ~10 % more CPU time than in a process-pool worker, and the worker's other
+#: threads another ~5 %; with these settings the same run takes 0.97-1.01 of its time in a
+#: process-pool worker, and the other threads ~2-3 %. A cluster the user starts
+#: (``--scheduler``) keeps its own settings: the README ("Running, interrupting, resuming") says
+#: which to set there.
 LOCAL_CLUSTER_CONFIG: dict[str, Any] = {
     "distributed.worker.profile.enabled": False,
     "distributed.admin.tick.interval": "500ms",
