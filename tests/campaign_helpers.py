@@ -45,3 +45,37 @@ def write_campaign(folder: Path, **overrides) -> Path:
 def cli(*args: str) -> list[str]:
     """The command line of ``python -m ftcsim`` run from the repository root."""
     return [sys.executable, "-m", "ftcsim", *args]
+
+
+class InlinePool:
+    """A pool that flies each task at once in this process (so a monkeypatch reaches the runs).
+
+    ``batch_budget_s`` and ``sizes`` make it hand a campaign batches as a Dask cluster does
+    (``None``: one run a task, as local processes); ``tasks`` counts the runs of each task.
+    """
+
+    description, workers = "this process", 1
+
+    def __init__(self, batch_budget_s: float | None = None, sizes: list[int] | None = None):
+        self.batch_budget_s, self._sizes, self.tasks = batch_budget_s, sizes, []
+
+    def batch_sizes(self, n: int) -> list[int]:
+        assert self._sizes is None or sum(self._sizes) == n
+        return [1] * n if self._sizes is None else self._sizes
+
+    def submit(self, fn, *args, key=None):
+        import concurrent.futures as cf
+
+        self.tasks.append(len(args[0]) if isinstance(args[0], list) else 1)
+        fut = cf.Future()
+        fut.set_result(fn(*args))
+        return fut
+
+    def as_completed(self, futures):
+        return iter(list(futures))
+
+    def map(self, fn, iterable):
+        return [fn(x) for x in iterable]
+
+    def close(self, cancel=False):
+        pass

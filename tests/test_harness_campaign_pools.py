@@ -5,6 +5,7 @@ from __future__ import annotations
 import itertools
 
 import pytest
+from campaign_helpers import InlinePool, write_campaign
 
 pytest.importorskip("distributed")
 
@@ -66,36 +67,6 @@ def test_a_clusters_batches_cover_the_runs_once_and_shrink_to_single_runs(n, wor
     assert sizes.count(1) >= min(n, workers)  # the last round: a single run for every worker
 
 
-class _BatchingPool:
-    """A pool that flies each task at once here, and hands campaigns batches as a cluster does."""
-
-    description, workers = "this process, in batches", 2
-
-    def __init__(self, budget_s, sizes):
-        self.batch_budget_s, self._sizes, self.tasks = budget_s, sizes, []
-
-    def batch_sizes(self, n):
-        assert sum(self._sizes) == n
-        return self._sizes
-
-    def submit(self, fn, *args, key=None):
-        import concurrent.futures as cf
-
-        self.tasks.append(len(args[0]) if isinstance(args[0], list) else 1)
-        fut = cf.Future()
-        fut.set_result(fn(*args))
-        return fut
-
-    def as_completed(self, futures):
-        return iter(list(futures))
-
-    def map(self, fn, iterable):
-        return [fn(x) for x in iterable]
-
-    def close(self, cancel=False):
-        pass
-
-
 def _records(folder):
     return {p.name: p.read_bytes() for p in sorted((folder / "records").glob("*.json"))}
 
@@ -103,8 +74,6 @@ def _records(folder):
 @pytest.fixture(scope="module")
 def one_a_task(tmp_path_factory):
     """The campaign's records flown one run a task, and its loaded campaign."""
-    from campaign_helpers import write_campaign
-
     from ftcsim.harness.campaign.execute import manifest_of, run_campaign
     from ftcsim.harness.campaign.pools import LocalPool, PoolHandle
     from ftcsim.harness.campaign.spec import load_campaign
@@ -116,9 +85,7 @@ def one_a_task(tmp_path_factory):
     lc = load_campaign(path)
     store = CampaignStore(folder / "one")
     store.create(manifest_of(lc, path))
-    pool = LocalPool.__new__(LocalPool)  # its batching only: the runs are flown inline below
-    inline = _BatchingPool(None, [1] * len(lc.runs))
-    inline.batch_budget_s = pool.batch_budget_s
+    inline = InlinePool(LocalPool.batch_budget_s)  # local processes' batching: one a task
     outcome = run_campaign(lc, store, PoolHandle(lambda: inline), progress=False)
     assert outcome.ran == len(lc.runs) == 6 and inline.tasks == [1] * 6
     return lc, path, _records(folder / "one")
@@ -143,7 +110,7 @@ def test_batched_runs_store_each_record_once_as_flown_one_a_task(
     lc, path, reference = one_a_task
     store = CampaignStore(tmp_path / "batched")
     store.create(manifest_of(lc, path))
-    pool = _BatchingPool(budget_s, sizes)
+    pool = InlinePool(budget_s, sizes)
     outcome = run_campaign(lc, store, PoolHandle(lambda: pool), progress=False)
     assert outcome.ran == 6 and not outcome.lost
     assert pool.tasks == tasks

@@ -13,7 +13,7 @@ from pathlib import Path
 import pyarrow.parquet as pq
 import pytest
 import yaml
-from campaign_helpers import ROOT, cli, write_campaign
+from campaign_helpers import ROOT, InlinePool, cli, write_campaign
 
 from ftcsim.harness.cli.main import main
 
@@ -161,32 +161,6 @@ def test_replay_reproduces_a_record_bit_for_bit(reference, tmp_path, capsys):
     assert "post_fault.cost_J" in capsys.readouterr().err
 
 
-class _InlinePool:
-    """A pool that flies each run at once in this process (so a monkeypatch reaches the runs)."""
-
-    description, workers = "this process", 1
-    batch_budget_s = None
-
-    def batch_sizes(self, n):
-        return [1] * n
-
-    def submit(self, fn, *args, key=None):
-        import concurrent.futures as cf
-
-        fut = cf.Future()
-        fut.set_result(fn(*args))
-        return fut
-
-    def as_completed(self, futures):
-        return iter(list(futures))
-
-    def map(self, fn, iterable):
-        return [fn(x) for x in iterable]
-
-    def close(self, cancel=False):
-        pass
-
-
 def test_a_raising_run_fails_in_the_table_and_in_every_pass_rate(monkeypatch, tmp_path, capsys):
     """Error records are rows of the table and failures in the counts, never dropped or passed."""
     from ftcsim.harness.loop import runner
@@ -205,7 +179,7 @@ def test_a_raising_run_fails_in_the_table_and_in_every_pass_rate(monkeypatch, tm
         return fly(sc, *args, **kwargs)
 
     monkeypatch.setattr(runner, "run_scenario", run_scenario)
-    monkeypatch.setattr("ftcsim.harness.campaign.pools.open_pool", lambda *a: _InlinePool())
+    monkeypatch.setattr("ftcsim.harness.campaign.pools.open_pool", lambda *a: InlinePool())
     out = tmp_path / "out"
     assert main(["campaign", str(path), "--out", str(out), "--quiet"]) == 0
     stdout = capsys.readouterr().out

@@ -127,6 +127,15 @@ def _fa_cell(n: int, h: float) -> str:
     return f"{n} in {h:.3g} h (UCL {garwood_ucl(n, h):.3g})"
 
 
+def _save(fig, path: Path, title: str | None, fontsize: float | None = 10) -> None:
+    """Title ``fig`` (if ``title``), lay it out, write it to ``path`` and close it."""
+    if title:
+        fig.suptitle(title, **({} if fontsize is None else {"fontsize": fontsize}))
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def _panel_pd(ax, lam: np.ndarray, pd: list[float], **kw) -> None:
     ax.plot(lam, pd, **kw)
 
@@ -253,16 +262,14 @@ def roc_loss(runs: list[dict], out: Path, free_runs: list[dict], tag: str = "") 
         _axes_rates(axes[1, col], "alarm after the fault (s)")
         axes[1, col].set_ylim(0, 15)
     axes[0, 0].legend(fontsize=8, loc="center left")
-    fig.suptitle(
+    _save(
+        fig,
+        out / f"roc-loss{tag}.png",
         f"GLR test{' (robust)' if tag else ''}, losses at 10 s with no manoeuvre (exact plant, "
         "filter designed for moderate "
         "air, 4 seeds per cell; a run whose first alarm precedes the fault is no detection; "
         "coinciding curves offset by up to ±0.025)",
-        fontsize=10,
     )
-    fig.tight_layout()
-    fig.savefig(out / f"roc-loss{tag}.png", dpi=110)
-    plt.close(fig)
 
     free = _unique_free(runs) + _unique_free(free_runs)
     groups = {
@@ -276,9 +283,7 @@ def roc_loss(runs: list[dict], out: Path, free_runs: list[dict], tag: str = "") 
             f"GLR test, fault-free flight ({sum(len(g) for g in groups.values())} flights, "
             "no manoeuvre)"
         )
-        fig.tight_layout()
-        fig.savefig(out / "false-alarms.png", dpi=110)
-        plt.close(fig)
+        _save(fig, out / "false-alarms.png", None)
     print("\nFalse alarms (each fault-free flight once):\n")
     print("| air | flights | " + " | ".join(f"λ = {x:g}/h" for x in lam) + " |")
     print("|---|---|" + "---|" * len(lam))
@@ -407,10 +412,7 @@ def roc_arms(
     if tag:
         axes[2].set_title(f"{tag}{axes[2].get_title()}", fontsize=10)
     if own:
-        fig.suptitle(title)
-        fig.tight_layout()
-        fig.savefig(out / name, dpi=110)
-        plt.close(fig)
+        _save(fig, out / name, title, fontsize=None)
 
 
 def isolation(runs: list[dict], arm_of, arms: dict[str, str]) -> None:
@@ -540,14 +542,12 @@ def false_alarms_compare(configs: dict[str, list[dict]], out: Path) -> None:
         for label, g in groups.items():
             cells = " | ".join(_fa_cell(*false_alarms(g, x)) for x in lam)
             print(f"| {config} | {label} | {len(g)} | {cells} |")
-    fig.suptitle(
+    _save(
+        fig,
+        out / "false-alarms-robust.png",
         "GLR test, false alarms in fault-free flight against the stated rate\n"
         "(no solid line where no alarm was raised: the dotted line is then the 95 % upper limit)",
-        fontsize=10,
     )
-    fig.tight_layout()
-    fig.savefig(out / "false-alarms-robust.png", dpi=110)
-    plt.close(fig)
 
 
 def mismatch_summary(
@@ -644,15 +644,13 @@ def long_flight(groups: dict[str, dict[str, list[dict]]], out: Path) -> None:
                      f"{hours:.2f} h watched")  # fmt: skip
         ax.set_ylim(1e-3, 1e5)
         ax.legend(fontsize=6, loc="upper left")
-    fig.suptitle(
+    _save(
+        fig,
+        out / "false-alarms-long.png",
         "GLR test over hours of fault-free flight (600 s flights, no manoeuvre): first alarms "
         "and evaluations below λ, per hour, against the stated rate λ\n(no solid line where no "
         "alarm was raised: the dotted line is then the 95 % upper limit)",
-        fontsize=10,
     )
-    fig.tight_layout()
-    fig.savefig(out / "false-alarms-long.png", dpi=110)
-    plt.close(fig)
 
 
 def main() -> None:
@@ -731,15 +729,13 @@ def main() -> None:
             )
             if config == "robust":
                 isolation(records(folder), lambda r: r["law"], plants)
-        fig.suptitle(
+        _save(
+            fig,
+            out / "roc-mismatch-robust.png",
             "GLR test on mismatched plants, plain (top) and robust (bottom: model_uncertainty "
             "lateral ±30 %, longitudinal ±35 %, control ±15 %, bias states); moderate air, losses "
             "at 10 s, no manoeuvre, 3 seeds",
-            fontsize=10,
         )
-        fig.tight_layout()
-        fig.savefig(out / "roc-mismatch-robust.png", dpi=110)
-        plt.close(fig)
         mismatch_summary({c: records(f) for c, f in both.items()}, all_plants, fa_mm)
     fa = {
         c: res / f"glr-false-alarms{s}"
