@@ -118,8 +118,8 @@ LOCAL_CLUSTER_CONFIG: dict[str, Any] = {
 }
 
 
-#: A Dask task's round trip costs its submitter and its worker about 10 ms of CPU on the 2-core VM
-#: (scheduler, client and worker comms; measured beside runs of 0.1-0.2 s, see the README): a
+#: A Dask task's round trip costs the submitting process about 9 ms of CPU on the 2-core VM
+#: (scheduler, client and comms; measured beside runs of 0.1-0.2 s, see the README): a
 #: campaign hands a cluster up to MAX_BATCH runs a task, each batch flown until BATCH_BUDGET_S of
 #: wall time is spent. Longer runs go one a task; an interrupt loses at most about a budget's
 #: worth of finished runs per worker.
