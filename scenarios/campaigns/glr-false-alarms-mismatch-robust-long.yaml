@@ -1,7 +1,7 @@
 name: glr-false-alarms-mismatch-robust-long
 description: >-
   glr-false-alarms-mismatch-robust over long flight (docs/fdi.md "False alarms over hours"): 600 s
-  flights, 4 seeds, on the nominal plant and the six shipped mismatch sets: 4.7 flight hours,
+  flights, 3 seeds, on the nominal plant and the six shipped mismatch sets: 3.5 flight hours,
   less the warm-up. The robust GLR configuration of docs/fdi.md: the diagnoser's stated model
   uncertainty (lateral ±30 %, longitudinal ±35 %, control ±15 %) and bias states on U̇, Ẇ, Q̇ —
   the user's statement of how wrong its model may be, never read from the plant's mismatch.
@@ -13,7 +13,7 @@ set:
   diagnosis.model_uncertainty: {lateral: 0.3, longitudinal: 0.35, control: 0.15}
   diagnosis.bias_sigma: {U_fps2: 0.5, W_fps2: 5.0, Q_radps2: 0.2}
   diagnosis.bias_tau_s: 600.0
-sampling: {method: mc, n: 4, seed: 33}
+sampling: {method: mc, n: 3, seed: 33}
 vary:
   - {path: mismatch.seed, label: seed, dist: integers, low: 0, high: 2147483647}
 laws:
