@@ -653,6 +653,33 @@ def long_flight(groups: dict[str, dict[str, list[dict]]], out: Path) -> None:
     )
 
 
+def design_compare(designs: dict[str, list[dict]]) -> None:
+    """Losses in severe air, the filter designed for moderate or for severe air: the same seeds."""
+    shown = (0.001, 1.0)
+    print("\n#### Severe air: the filter designed for moderate or for severe air (glr-roc, "
+          "glr-roc-severe-design)\n")  # fmt: skip
+    print("| fault | " + " | ".join(f"{d}, λ = {x:g}/h" for d in designs for x in shown) + " |")
+    print("|---|" + "---|" * len(designs) * len(shown))
+    for eta in (0.0, 0.5):
+        for surf in SURFACES:
+            cells = []
+            for runs in designs.values():
+                faulty = [
+                    r
+                    for r in runs
+                    if r["values"]["faults[0].surface"] == surf
+                    and r["values"]["faults[0].eta"] == eta
+                ]
+                for x in shown:
+                    _, d, right, n = detection(faulty, x)
+                    cells.append(f"{len(d)}/{n} ({right}), {_delay_stats(d)}")
+            print(f"| {surf} η = {eta:g} | " + " | ".join(cells) + " |")
+    for label, runs in designs.items():
+        free = _unique_free(runs)
+        cells = ", ".join(f"λ = {x:g}/h: " + _fa_cell(*false_alarms(free, x)) for x in shown)
+        print(f"\n{label}, fault-free flights ({len(free)} × 25 s): {cells}")
+
+
 def main() -> None:
     """Print the tables and write the figures."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -757,8 +784,22 @@ def main() -> None:
             "nominal plant": [r for r in free if r["law"] == ""],
             "six mismatch sets, pooled": [r for r in free if r["law"] != ""],
         }
+    if (res / "glr-false-alarms-severe-design").is_dir():
+        free = _unique_free(records(res / "glr-false-alarms-severe-design"))
+        long["plain, designed for severe air"] = {"severe air": free}
     if long:
         long_flight(long, out)
+    if (res / "glr-roc-severe-design").is_dir() and (res / "glr-roc").is_dir():
+        severe = [
+            r
+            for r in records(res / "glr-roc")
+            if r["values"]["mismatch.turbulence.severity"] == "severe"
+        ]
+        by_design = {
+            "designed for moderate air": severe,
+            "designed for severe air": records(res / "glr-roc-severe-design"),
+        }
+        design_compare(by_design)
     if (res / "glr-npa-vs-assumed").is_dir():
         npa(records(res / "glr-npa-vs-assumed"))
 
