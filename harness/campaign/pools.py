@@ -106,8 +106,9 @@ class LocalPool:
 #: memory monitor every 0.1 s. Measured on the 2-core VM (48 runs of 0.12 s, each timed inside
 #: its worker as ``benchmarks/campaign.py``'s ``run_in_*`` are): in a default worker the run's
 #: own thread spent ~10 % more CPU time than in a process-pool worker, and the worker's other
-#: threads another ~5 %; with these settings the same run takes 0.97-1.01 of its time in a
-#: process-pool worker, and the other threads ~2-3 %. A cluster the user starts
+#: threads another ~5 %; with these settings the other threads took ~2-3 %, and the run 0.97-1.01
+#: of its process-pool time in two benchmark invocations (1.16 and 1.28 in two others: a cause
+#: not found, see the README). A cluster the user starts
 #: (``--scheduler``) keeps its own settings: the README ("Running, interrupting, resuming") says
 #: which to set there.
 LOCAL_CLUSTER_CONFIG: dict[str, Any] = {
