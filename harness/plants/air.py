@@ -458,12 +458,16 @@ class TurbulenceField:
             The gust velocity in NED (3,), ft/s, and the rotational gusts in body axes (3,), rad/s
             (aero rate = body rate − gust rate).
         """
+        un, ue, ud, pn, pe, pd = self._step_ned(track_rad)
+        return np.array([un, ue, ud]), Tl2b @ np.array([pn, pe, pd])
+
+    def _step_ned(self, track_rad: float) -> tuple[float, float, float, float, float, float]:
+        """Advance the generator; its sample turned from the path axes into NED, as floats."""
         y = self.generator.step()
         self.path_sample = y
         c, s = math.cos(track_rad), math.sin(track_rad)  # path_to_ned(track_rad), written out
         u, v, w, p, q, r = y.tolist()
-        pqr_ned = np.array([c * p - s * q, s * p + c * q, r])
-        return np.array([c * u - s * v, s * u + c * v, w]), Tl2b @ pqr_ned
+        return c * u - s * v, s * u + c * v, w, c * p - s * q, s * p + c * q, r
 
     def step_euler(
         self, theta_rad: float, phi_rad: float, psi_rad: float, track_rad: float
@@ -473,11 +477,7 @@ class TurbulenceField:
         Returns the NED gust velocity (ft/s) and the body-axis rotational gusts (rad/s) as six
         floats: ``step(ned_to_body(θ, φ, ψ), χ)`` to rounding, without building any array.
         """
-        y = self.generator.step()
-        self.path_sample = y
-        c, s = math.cos(track_rad), math.sin(track_rad)
-        u, v, w, p, q, r = y.tolist()
-        pn, pe, pd = c * p - s * q, s * p + c * q, r  # the rotational gusts in NED
+        un, ue, ud, pn, pe, pd = self._step_ned(track_rad)
         cth, sth = math.cos(theta_rad), math.sin(theta_rad)
         cph, sph = math.cos(phi_rad), math.sin(phi_rad)
         cps, sps = math.cos(psi_rad), math.sin(psi_rad)
@@ -486,7 +486,7 @@ class TurbulenceField:
         qb += sph * cth * pd
         rb = (cph * sth * cps + sph * sps) * pn + (cph * sth * sps - sph * cps) * pe
         rb += cph * cth * pd
-        return c * u - s * v, s * u + c * v, w, pb, qb, rb
+        return un, ue, ud, pb, qb, rb
 
 
 def gust_input_matrix(derivatives: dict[str, float]) -> np.ndarray:

@@ -36,7 +36,15 @@ _NonNeg = Annotated[float, Field(ge=0.0)]
 _Fraction = Annotated[float, Field(ge=0.0, le=1.0)]
 
 
-class StateVectorSection(StrictModel):
+class _StateOrdered(StrictModel):
+    """Eight numbers, one per state (or its derivative), declared in the state order."""
+
+    def values(self) -> tuple[float, ...]:
+        """The eight numbers in the state order [U V W P Q R θ φ] (the fields' order)."""
+        return tuple(getattr(self, name) for name in type(self).model_fields)
+
+
+class StateVectorSection(_StateOrdered):
     """One positive number per state, named with the state's unit."""
 
     U_fps: _Pos
@@ -48,21 +56,8 @@ class StateVectorSection(StrictModel):
     theta_rad: _Pos
     phi_rad: _Pos
 
-    def values(self) -> tuple[float, ...]:
-        """The eight numbers in the state order [U V W P Q R θ φ]."""
-        return (
-            self.U_fps,
-            self.V_fps,
-            self.W_fps,
-            self.P_radps,
-            self.Q_radps,
-            self.R_radps,
-            self.theta_rad,
-            self.phi_rad,
-        )
 
-
-class StateRateSection(StrictModel):
+class StateRateSection(_StateOrdered):
     """One number ≥ 0 per state's derivative, named with its unit (omitted: 0)."""
 
     U_fps2: _NonNeg = 0.0
@@ -73,19 +68,6 @@ class StateRateSection(StrictModel):
     R_radps2: _NonNeg = 0.0
     theta_radps: _NonNeg = 0.0
     phi_radps: _NonNeg = 0.0
-
-    def values(self) -> tuple[float, ...]:
-        """The eight numbers in the state order [U̇ V̇ Ẇ Ṗ Q̇ Ṙ θ̇ φ̇]."""
-        return (
-            self.U_fps2,
-            self.V_fps2,
-            self.W_fps2,
-            self.P_radps2,
-            self.Q_radps2,
-            self.R_radps2,
-            self.theta_radps,
-            self.phi_radps,
-        )
 
 
 class ModelUncertainty(StrictModel):
