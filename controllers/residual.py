@@ -18,7 +18,15 @@ with
 
 - the design turbulence: the MIL-F-8785C Dryden forming filters (given as a state-space system
   ξ̇ = A_g ξ + B_g w, gusts C_g ξ, unit white w), entering the dynamics as the gusts do
-  (ẋ += F_g C_g ξ) and the air data as air-relative velocities (y = x + H_g C_g ξ);
+  (ẋ += F_g g) and the air data as air-relative velocities (y = x + H_g g). The spectra are laid
+  along the flight path (MIL-HDBK-1797), so the gusts in the model's axes are g = R(x) C_g ξ,
+  R the rotation from the path axes by the attitude and the heading off the track
+  (:func:`path_to_stability`), evaluated on the filter's own estimate in its prediction (R = I
+  at a level trim, where the gain is computed); over each substep the prediction holds the
+  gusts' conditional mean over the substep, (1/h) ∫₀ʰ e^{A_g τ} dτ ξ̂, as its exact discretisation
+  does, not ξ̂ held. In severe air either approximation, the path axes taken as the model's or
+  the gust held at ξ̂ over the period, left the pitch- and yaw-rate innovations coloured enough
+  to multiply the false-alarm rate (docs/fdi.md, "Why severe air raised false alarms");
 - optional bias states b on chosen rows (ẋ += b), first-order Gauss–Markov with a stated σ and
   correlation time: the slow model error a mismatched trim leaves (a constant moment the model
   does not have);
@@ -176,6 +184,7 @@ __all__ = [
     "tests_per_hour",
     "threshold",
     "chi2_logsf",
+    "path_to_stability",
 ]
 
 #: The fault hypotheses tested on each surface.
@@ -284,6 +293,38 @@ def threshold(false_alarms_per_hour: float, dof: int, n_tests_per_hour: float) -
     return float(scipy.stats.chi2.isf(false_alarms_per_hour / n_tests_per_hour, dof))
 
 
+def path_to_stability(x: np.ndarray) -> np.ndarray:
+    """The rotation (3, 3) from the flight-path axes of the turbulence to the model's axes.
+
+    The Dryden spectra are laid along the flight path (MIL-HDBK-1797; the plant lays its air so,
+    :mod:`ftcsim.harness.plants.air`): u_g along the horizontal track of the velocity through the
+    air mass, v_g to its right, w_g down. From the state's attitude θ, φ (x[6], x[7]) and its
+    velocity through the air mass x[0:3], both in the model's (stability) axes: R = T(θ, φ, 0)
+    P(χ), T the NED-to-body rotation at zero heading, P(χ) the turn by the track χ found at zero
+    heading (only the heading off the track matters). A vector in the path axes is R @ v in the
+    model's axes.
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        The state [U V W P Q R θ φ] (at least 8 entries), stability axes.
+
+    Returns
+    -------
+    numpy.ndarray, shape (3, 3)
+    """
+    U, V, W = float(x[0]), float(x[1]), float(x[2])
+    cth, sth = math.cos(float(x[6])), math.sin(float(x[6]))
+    cph, sph = math.cos(float(x[7])), math.sin(float(x[7]))
+    T = np.array(
+        [[cth, 0.0, -sth], [sph * sth, cph, sph * cth], [cph * sth, -sph, cph * cth]]
+    )  # NED to body at ψ = 0
+    north, east = T[:, 0] @ (U, V, W), T[:, 1] @ (U, V, W)
+    chi = math.atan2(east, north)
+    cc, sc = math.cos(chi), math.sin(chi)
+    return T @ np.array([[cc, -sc, 0.0], [sc, cc, 0.0], [0.0, 0.0, 1.0]])
+
+
 @dataclass(frozen=True)
 class ResidualConfig:
     """The residual generator and test (module docstring for the semantics).
@@ -306,9 +347,10 @@ class ResidualConfig:
         The free surface's lag towards δ_free, s.
     gust_A, gust_B, gust_C : tuple of tuple of float
         The design turbulence's forming filters ξ̇ = A_g ξ + B_g w (unit white w), gusts C_g ξ
-        (6 outputs: u, v, w, p, q, r gusts). Empty: still air.
+        (6 outputs: u, v, w, p, q, r gusts along the flight path). Empty: still air.
     gust_input, gust_output : tuple of tuple of float
-        F_g, H_g (n, 6): ẋ += F_g C_g ξ, y = x + H_g C_g ξ.
+        F_g, H_g (n, 6): ẋ += F_g g, y = x + H_g g, with g = R(x) C_g ξ the gusts turned from
+        the flight-path axes into the model's axes (:func:`path_to_stability`).
     bias_sigma : tuple of float
         Stationary σ of a bias state on each state's derivative (n; 0: none), unit/s.
     bias_tau_s : float
@@ -569,17 +611,19 @@ class GLRDiagnoser:
         Qc[:n, :n] = np.diag(np.array(cfg.process_psd, dtype=float))
         H = np.zeros((n, N))
         H[:, :n] = np.eye(n)
-        self._FgCg = np.zeros((n, kg))
-        self._rate_gusts = np.zeros((n, kg))  # the rotational gusts on P, Q, R (rows 3-5)
+        self._Cg = np.zeros((6, kg))
+        self._Fg = np.zeros((n, 6))
+        self._Hg = np.zeros((n, 6))
         if kg:
             Bg = np.array(cfg.gust_B, dtype=float)
-            Cg = np.array(cfg.gust_C, dtype=float)
-            self._FgCg = np.array(cfg.gust_input, dtype=float) @ Cg
-            self._rate_gusts[3:6] = Cg[3:6]
-            Ac[:n, n : n + kg] = self._FgCg
+            self._Cg = Cg = np.array(cfg.gust_C, dtype=float)
+            self._Fg = np.array(cfg.gust_input, dtype=float)
+            self._Hg = np.array(cfg.gust_output, dtype=float)
+            R0 = scipy.linalg.block_diag(*(2 * [path_to_stability(self._x0)]))  # at trim
+            Ac[:n, n : n + kg] = self._Fg @ R0 @ Cg
             Ac[n : n + kg, n : n + kg] = Ag
             Qc[n : n + kg, n : n + kg] = Bg @ Bg.T
-            H[:, n : n + kg] = np.array(cfg.gust_output, dtype=float) @ Cg
+            H[:, n : n + kg] = self._Hg @ R0 @ Cg
         for j, r in enumerate(rows_b):
             Ac[r, n + kg + j] = 1.0
             Ac[n + kg + j, n + kg + j] = -1.0 / cfg.bias_tau_s
@@ -620,6 +664,16 @@ class GLRDiagnoser:
         self._P0 = P0
         self._Phi_g = Phi[n : n + kg, n : n + kg]
         self._Phi_b = Phi[n + kg :, n + kg :]
+        # per substep h: the gusts' transition and their conditional mean over it, (1/h) ∫ e^{A_g τ}
+        h = T / self._sub
+        self._Phi_gh, self._mean_gh = np.zeros((kg, kg)), np.zeros((kg, kg))
+        if not kg:
+            return
+        Zg = np.zeros((2 * kg, 2 * kg))
+        Zg[:kg, :kg] = Ag
+        Zg[:kg, kg:] = np.eye(kg)
+        Eg = scipy.linalg.expm(Zg * h)
+        self._Phi_gh, self._mean_gh = Eg[:kg, :kg], Eg[:kg, kg:] / h
 
     def _build_test(self) -> None:
         cfg, m = self.config, self.m
@@ -761,14 +815,16 @@ class GLRDiagnoser:
     # -- the filter and the signatures --------------------------------------------------------
 
     def _propagate(
-        self, x: np.ndarray, u: np.ndarray, extra: np.ndarray | float, free: np.ndarray
+        self, x: np.ndarray, u: np.ndarray, xi: np.ndarray, bias: np.ndarray, free: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """x̂ over one period, with the replica's substeps (servo, then an RK4 step held).
 
         The controller integrates its own model as the simulation integrates a plant: per
         substep the surfaces move (the replica's servo, the declared faults' surfaces), then
-        the state takes one RK4 step with them held. Returns the predicted state and the
-        replica's and the free surface's mean positions over the period (the regressors).
+        the state takes one RK4 step with them and the substep's mean gusts held (turned into
+        the model's axes at the substep's start), ``bias`` (n) added to ẋ. Returns the predicted
+        state and the replica's and the free surface's mean positions over the period (the
+        regressors).
         """
         target = np.clip(u, self._lo, self._hi)
         h = self.T / self._sub
@@ -786,6 +842,10 @@ class GLRDiagnoser:
                         self._rate_step[i],
                     )
             delta = self._delta_eff(pos, fl)
+            extra = bias
+            if self.kg:
+                extra = bias + self._Fg @ self._gusts_in_model_axes(x, self._mean_gh @ xi)
+                xi = self._Phi_gh @ xi
             k1 = self._f(x, delta) + extra
             k2 = self._f(x + 0.5 * h * k1, delta) + extra
             k3 = self._f(x + 0.5 * h * k2, delta) + extra
@@ -812,17 +872,35 @@ class GLRDiagnoser:
                 delta[i] = self._decl_ramp[i]
         return delta
 
+    def _gusts_in_model_axes(self, x: np.ndarray, xi: np.ndarray) -> np.ndarray:
+        """The gusts g = R(x) C_g ξ (6: u, v, w, p, q, r) in the model's axes at state x."""
+        R = path_to_stability(x)
+        g = self._Cg @ xi
+        return np.concatenate([R @ g[:3], R @ g[3:]])
+
+    def predicted_measurement(self, s: np.ndarray) -> np.ndarray:
+        """What the sensors would read at the filter state s = [x̂, ξ̂, b̂]: x̂ + H_g g (n,)."""
+        s = np.asarray(s, dtype=float)
+        x = s[: self.n]
+        if not self.kg:
+            return x.copy()
+        return x + self._Hg @ self._gusts_in_model_axes(x, s[self.n : self.n + self.kg])
+
     def air_relative(self, s: np.ndarray) -> np.ndarray:
         """The state relative to the air of a filter state s = [x̂, ξ̂, b̂] (n,).
 
         As the aerodynamics and a free surface see it: the air data's velocities
-        (y = x + H_g C_g ξ: U, V, W less the gusts) and the rates less the rotational gusts
+        (y = x + H_g g: U, V, W less the gusts) and the rates less the rotational gusts
         (P − p_g, Q − q_g, R − r_g); x̂ itself is ground-relative.
         """
         s = np.asarray(s, dtype=float)
+        x = s[: self.n]
         if not self.kg:
-            return self.H @ s
-        return self.H @ s - self._rate_gusts @ s[self.n : self.n + self.kg]
+            return x.copy()
+        g = self._gusts_in_model_axes(x, s[self.n : self.n + self.kg])
+        x_air = x + self._Hg @ g
+        x_air[3:6] -= g[3:6]
+        return x_air
 
     def _filter_step(self, u: np.ndarray, y: np.ndarray) -> None:
         assert self._s is not None
@@ -831,12 +909,10 @@ class GLRDiagnoser:
         x, xi, b = s[:n], s[n : n + kg], s[n + kg :]
         x_air_hat = self.air_relative(s)
         free = self._S @ (x_air_hat - self._x0)  # where a free surface trails to
-        extra = self._FgCg @ xi if kg else np.zeros(n)
-        if len(self._rows_b):
-            extra = extra.copy()
-            extra[self._rows_b] += b
+        bias = np.zeros(n)
+        bias[self._rows_b] = b
         s_pred = np.empty_like(s)
-        s_pred[:n], _, f = self._propagate(x, u, extra, free)
+        s_pred[:n], _, f = self._propagate(x, u, xi, bias, free)
         s_pred[n : n + kg] = self._Phi_g @ xi
         s_pred[n + kg :] = self._Phi_b @ b
         # the signatures: regressors of the period just flown
@@ -846,7 +922,7 @@ class GLRDiagnoser:
         if self.n_unc:
             self._M_u = self.Phi_e_apply(self._M_u) + self._G_u * self._unc_regressors(x_air_hat)
         K, W = self._gain()
-        e = y - self.H @ s_pred
+        e = y - self.predicted_measurement(s_pred)
         we = W @ e
         WH = W @ self.H
         rho = WH @ self._M[act]  # (onsets, n, C)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+import scipy.linalg
 import scipy.stats
 
 from ftcsim.aircraft import dc8
@@ -13,6 +14,7 @@ from ftcsim.controllers.residual import (
     GLRDiagnoser,
     ResidualConfig,
     chi2_logsf,
+    path_to_stability,
     threshold,
 )
 from ftcsim.controllers.residual import tests_per_hour as n_tests_per_hour
@@ -168,3 +170,92 @@ def test_a_derivative_error_within_the_stated_bound_raises_no_alarm_and_a_loss_i
     assert _fly_lti(robust, A_true) == []
     lost = _fly_lti(_lti_diagnoser(uncertainty_bounds=((0, 0, 1.0),)), A_true, 5.0)
     assert lost and (lost[0].surface, lost[0].kind) == (1, "loss") and lost[0].time_s > 5.0
+
+
+# -- the design turbulence in the filter's model ----------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def severe_filter() -> GLRDiagnoser:
+    """The DC-8's GLR diagnoser designed for severe air, as a run builds it."""
+    from conftest import scenario
+    from test_harness_loop_runner_glr import GLR_AIR
+
+    from ftcsim.harness.setup.build import prepare
+
+    sc = scenario(GLR_AIR, diagnosis={"design_turbulence": {"severity": "severe"}})
+    d = prepare(sc).new_diagnoser()
+    assert isinstance(d, GLRDiagnoser) and d.kg > 0
+    return d
+
+
+def _gusts_state(d: GLRDiagnoser, seed: int, scale: float) -> np.ndarray:
+    """A gust state ξ drawn from the forming filters' stationary covariance, times ``scale``."""
+    Ag, Bg = np.array(d.config.gust_A), np.array(d.config.gust_B)
+    Pg = scipy.linalg.solve_continuous_lyapunov(Ag, -Bg @ Bg.T)
+    lam, V = np.linalg.eigh(0.5 * (Pg + Pg.T))
+    root = V * np.sqrt(np.clip(lam, 0.0, None))
+    return scale * root @ np.random.default_rng(seed).standard_normal(d.kg)
+
+
+def _predicted_change(d: GLRDiagnoser, x: np.ndarray, xi: np.ndarray) -> np.ndarray:
+    """What the gusts ξ add to the filter's one-period prediction from x (replica at rest)."""
+    zeros_n, zeros_m = np.zeros(d.n), np.zeros(d.m)
+    d._reset_state()
+    with_gusts = d._propagate(x, zeros_m, xi, zeros_n, zeros_m)[0]
+    d._reset_state()
+    still = d._propagate(x, zeros_m, np.zeros(d.kg), zeros_n, zeros_m)[0]
+    return with_gusts - still
+
+
+def test_the_path_axes_are_the_plants_turned_by_attitude_and_track():
+    from ftcsim.harness.plants.air import ned_to_body, path_to_ned, track_azimuth_rad
+
+    rng = np.random.default_rng(4)
+    assert np.array_equal(path_to_stability(np.array(AC.trim_state)), np.eye(3))
+    for _ in range(20):
+        U, V, W = 800.0 + 50.0 * rng.standard_normal(), *(40.0 * rng.standard_normal(2))
+        th, ph, psi = rng.uniform(-0.6, 0.6), rng.uniform(-1.0, 1.0), rng.uniform(-3.0, 3.0)
+        Tl2b = ned_to_body(th, ph, psi)
+        plant = Tl2b @ path_to_ned(track_azimuth_rad(Tl2b.T @ [U, V, W], (0.0, 0.0, 0.0)))
+        x = np.array([U, V, W, 0.0, 0.0, 0.0, th, ph])
+        np.testing.assert_allclose(path_to_stability(x), plant, rtol=0.0, atol=1e-12)
+
+
+def test_the_prediction_is_the_filters_own_exact_discretisation_of_the_gusts(severe_filter):
+    """At trim, small gusts: the one-period prediction is Φ's, to 1e-3 (the gusts held at ξ̂
+    over the period instead of their conditional mean over each substep: 4e-3)."""
+    d = severe_filter
+    x0 = np.array(AC.trim_state, dtype=float)
+    for seed in range(3):
+        xi = _gusts_state(d, seed, 1e-3)  # gusts of ~0.02 ft/s: the model linear about trim
+        s = np.concatenate([np.zeros(d.n), xi, np.zeros(d.N - d.n - d.kg)])
+        exact = (d.Phi @ s)[: d.n]
+        got = _predicted_change(d, x0, xi)
+        assert np.linalg.norm(got - exact) < 1e-3 * np.linalg.norm(exact), seed
+
+
+def test_the_filter_turns_the_gusts_with_its_own_attitude(severe_filter):
+    """Banked 0.3 rad: the air data it predicts and the gusts' push on the dynamics are the
+    path-axis gusts turned into the model's axes (a vertical gust then also pushes sideways)."""
+    d = severe_filter
+    x = np.array(AC.trim_state, dtype=float)
+    x[7] = 0.3
+    xi = _gusts_state(d, 5, 1e-3)
+    s = np.concatenate([x, xi, np.zeros(d.N - d.n - d.kg)])
+    R = path_to_stability(x)
+    g = np.array(d.config.gust_C) @ xi
+    gb = np.concatenate([R @ g[:3], R @ g[3:]])
+    Hg = np.array(d.config.gust_output)
+    np.testing.assert_allclose(d.predicted_measurement(s), x + Hg @ gb, rtol=0, atol=1e-12)
+    air = x + Hg @ gb
+    air[3:6] -= gb[3:6]
+    np.testing.assert_allclose(d.air_relative(s), air, rtol=0, atol=1e-12)
+    # the push over one period, to first order in T: T F_g g (the model's own response to it
+    # over 1/60 s is a few per cent; measured 4 % on the lateral rows, 8 % overall). Unturned,
+    # the lateral rows V, P, R would be 150 % off (V of the other sign)
+    push = d.T * np.array(d.config.gust_input) @ gb
+    got = _predicted_change(d, x, xi)
+    assert np.linalg.norm(got - push) < 0.12 * np.linalg.norm(push)
+    lat = [1, 3, 5]
+    assert np.linalg.norm((got - push)[lat]) < 0.15 * np.linalg.norm(push[lat])

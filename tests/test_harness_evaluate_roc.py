@@ -83,9 +83,9 @@ def test_the_roc_of_one_run_is_what_runs_at_other_rates_do(quiet_run):
 
 
 def test_exceedances_count_each_evaluation_once():
-    """A fault-free flight in moderate air (seed 1: a test below 1000 per hour at 6.5 s)."""
+    """A fault-free flight in moderate air (seed 2: two evaluations below 1000 per hour)."""
     raw = raw_scenario(QUIET_AILERON, faults=[], duration_s=8.0)
-    raw = raw_scenario(raw, mismatch={"turbulence": {"severity": "moderate"}})
+    raw = raw_scenario(raw, mismatch={"turbulence": {"severity": "moderate"}, "seed": 2})
     res, _ = _fly(raw)
     roc = compute_metrics(res)["roc"]
     cols = res.recorder.columns()

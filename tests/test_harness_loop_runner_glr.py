@@ -281,3 +281,49 @@ def test_bad_model_uncertainty_is_one_line_naming_the_field_exit_2(
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and field in err, err
     assert not (tmp_path / "out").exists()
+
+
+def test_in_severe_air_the_filter_designed_for_it_leaves_white_innovations(monkeypatch):
+    """150 s of fault-free severe air on the SDC plant (the filter's own model), seed 7.
+
+    Each whitened innovation channel has unit variance (the two-sided 99.9 % χ² interval of
+    its N samples, Bonferroni over the 8 channels) and no autocorrelation over lags 1–10 (the
+    Ljung–Box statistic below its χ²₁₀ 99.9 % point, Bonferroni likewise). With the turbulence
+    held at its step's end on the plant, the gusts held at ξ̂ over the period in the filter's
+    prediction and the path axes taken as the model's (the code before), the pitch- and
+    yaw-rate channels' statistics were 171 and 122 against 35 and the pitch rate's variance
+    1.063 against 1.059; now 4.2 and 7.5, 1.003 (docs/fdi.md, "Why severe air raised false
+    alarms").
+    """
+    got: list[np.ndarray] = []
+    step = GLRDiagnoser.step
+
+    def keep(self, t_s, x_meas, u_applied):
+        out = step(self, t_s, x_meas, u_applied)
+        if t_s > 5.0:  # after the filter's start-up transient
+            got.append(self.innovation.copy())
+        return out
+
+    monkeypatch.setattr(GLRDiagnoser, "step", keep)
+    sc = scenario(
+        GLR_AIR,
+        plant={"type": "sdc"},
+        faults=[],
+        reference={"kind": "constant"},
+        duration_s=150.0,
+        mismatch={"turbulence": {"severity": "severe"}, "seed": 7},
+        diagnosis={"design_turbulence": {"severity": "severe"}},
+    )
+    res = run_scenario(sc, progress=False)
+    assert res.status == "ok" and not _declared(res)
+    E = np.array(got)
+    N, lags = E.shape[0], np.arange(1, 11)
+    alpha = 0.001 / E.shape[1]
+    lo, hi = scipy.stats.chi2.ppf([alpha / 2, 1 - alpha / 2], N) / N
+    for c in range(E.shape[1]):
+        e = E[:, c]
+        assert lo < float(e @ e) / N < hi, (c, float(e @ e) / N)
+        e = e - e.mean()
+        r = np.array([e[:-k] @ e[k:] for k in lags]) / (e @ e)
+        ljung_box = N * (N + 2) * float(np.sum(r**2 / (N - lags)))
+        assert ljung_box < scipy.stats.chi2.isf(alpha, lags.size), (c, ljung_box)

@@ -17,6 +17,7 @@ from ftcsim.harness.plants.air import (
     gust_input_matrix,
     gust_profile,
     ned_to_body,
+    path_to_ned,
     stream,
     turbulence_sigma_fps,
 )
@@ -392,7 +393,9 @@ def _recorded_air(p, steps: int, cmd) -> np.ndarray:
 
 def test_both_plants_meet_the_same_air_for_a_seed(ac):
     """The generator writes its samples into JSBSim (gust-*-fps, aero/gust/*-rad_sec): a frozen
-    JSBSim aircraft and a frozen native one record the same wind and gust rates, step by step."""
+    JSBSim aircraft and a frozen native one record the same wind, step by step, and the native
+    plant's gust rates (its step's mean, what its aerodynamics met) are the mean of JSBSim's at
+    the step's two ends (JSBSim's frame holds the end's)."""
     air = Air(turbulence=TurbulenceSection(severity="moderate"), seed=5)
     nat = _recorded_air(_frozen_native(ac, air), 600, np.zeros(3))
     p = _frozen_jsbsim(air)
@@ -401,6 +404,7 @@ def test_both_plants_meet_the_same_air_for_a_seed(ac):
     assert np.max(np.abs(nat[:, :3])) > 1.0  # the air moves
     # JSBSim's trim α0 (≈ 3e-4 rad here) turns its body axes against the native plant's
     np.testing.assert_allclose(js[:, :3], nat[:, :3], rtol=0.0, atol=2e-3)
+    js[:, 3:] = 0.5 * (np.vstack([np.zeros(3), js[:-1, 3:]]) + js[:, 3:])
     np.testing.assert_allclose(js[:, 3:], nat[:, 3:], rtol=0.0, atol=1e-6)
     assert np.max(np.abs(js - nat) / np.abs(nat).max(axis=0)) < 1e-3
 
@@ -410,17 +414,24 @@ def test_both_plants_meet_the_same_air_for_a_seed(ac):
 _SIGMA_DT_S, _SIGMA_T_S = 0.05, 1200.0
 
 
-def _stationary_sigma(y: np.ndarray, air: Air, ac) -> None:
+def _stationary_sigma(y: np.ndarray, air: Air, ac, rates_step_mean: bool) -> None:
     """σ_u, σ_v, σ_w and σ_p of the recorded air against the Dryden formulas (MIL-F-8785C).
 
     σ_u = σ_v = σ_w = σ of Fig. 7; σ_p² = ∫ Φ_p dω with Φ_p = σ_w² 0.8 (πL/4b)^(1/3) /
-    (L V (1 + (4bω/πV)²)): σ_p = σ_w √(0.8 π² (πL/4b)^(1/3) / (8 L b)). Tolerance: four standard
-    errors of the sample σ from the model's exact autocorrelation.
+    (L V (1 + (4bω/πV)²)): σ_p = σ_w √(0.8 π² (πL/4b)^(1/3) / (8 L b)). A step's mean of two
+    samples ρ apart in correlation has σ √((1 + ρ) / 2) (the native plants record the gust rates
+    their step met, the step's mean: at this 0.05 s step ρ_p = 0.80, σ 5 % below σ_p).
+    Tolerance: four standard errors of the sample σ from the model's exact autocorrelation.
     """
     par = dryden_parameters(air.turbulence.severity, H_FT, ac.U0_fps, SPAN_FT)
     L, b, sig = par.L_ft, par.span_ft, par.sigma_fps
     sigma_p = sig * math.sqrt(0.8 * math.pi**2 * (math.pi * L / (4 * b)) ** (1 / 3) / (8 * L * b))
     turb = DrydenTurbulence(par, _SIGMA_DT_S, np.random.default_rng(0))
+    if rates_step_mean:
+        P = scipy.linalg.solve_continuous_lyapunov(turb.A, -turb.B @ turb.B.T)
+        c = turb.C[3]
+        rho_p = c @ scipy.linalg.expm(turb.A * _SIGMA_DT_S) @ P @ c / (c @ P @ c)
+        sigma_p *= math.sqrt(0.5 * (1.0 + rho_p))
     for k, expected in ((0, sig), (1, sig), (2, sig), (3, sigma_p)):
         tol = 4.0 * _sigma_tolerance(turb, k, _SIGMA_DT_S, len(y))
         assert tol < 0.13  # the test can tell σ_u from 1.15 σ_u, σ_p from 1.05 σ_p
@@ -431,7 +442,7 @@ def test_native_turbulence_sigma_is_dryden(ac):
     air = Air(turbulence=TurbulenceSection(severity="moderate"), seed=3)
     n = round(_SIGMA_T_S / _SIGMA_DT_S)
     y = _recorded_air(_frozen_native(ac, air, _SIGMA_DT_S), n, np.zeros(3))[400:]  # calm start
-    _stationary_sigma(y, air, ac)
+    _stationary_sigma(y, air, ac, rates_step_mean=True)
 
 
 def test_jsbsim_turbulence_sigma_is_dryden(ac):
@@ -441,7 +452,7 @@ def test_jsbsim_turbulence_sigma_is_dryden(ac):
     assert p.fdm["atmosphere/turb-type"] == 0.0
     y = _recorded_air(p, round(_SIGMA_T_S / _SIGMA_DT_S), p.trim_u_rad)[400:]
     p.close()
-    _stationary_sigma(y, air, ac)
+    _stationary_sigma(y, air, ac, rates_step_mean=False)
 
 
 def test_jsbsim_aerodynamics_take_rates_against_the_gust_rates():
@@ -473,12 +484,14 @@ def test_jsbsim_aerodynamics_take_rates_against_the_gust_rates():
 
 
 @pytest.mark.parametrize("wind_ned", [(30.0, 30.0), (0.0, 50.0)])
-def test_turbulence_is_laid_along_the_flight_path(ac, wind_ned):
+def test_turbulence_is_laid_along_the_flight_path_and_centred_on_the_step(ac, wind_ned):
     """Heading 45° through the air (ground velocity = the air-relative one along 45° plus the
     wind): u_g lies along that track, v_g to its right, so the body axes meet [u_g, v_g, w_g]
     and [p_g, q_g, r_g] as generated, whatever the wind. (Laid along the wind's azimuth with a
     transposed rotation, as JSBSim does, u_g would land at −45° for the first wind, north for the
-    second.)"""
+    second.) The step's dynamics meet the mean of the generator's samples at the step's two ends
+    (held over the step, the end's sample would lead the air by half a step); the wind the next
+    measurement meets is the end's."""
     spec = Air(WindSection(north_fps=wind_ned[0], east_fps=wind_ned[1]),
                turbulence=TurbulenceSection(severity="severe"), seed=2)  # fmt: skip
     par = dryden_parameters("severe", H_FT, V_FPS, SPAN_FT)
@@ -486,12 +499,17 @@ def test_turbulence_is_laid_along_the_flight_path(ac, wind_ned):
     psi = math.radians(45.0)
     Tl2b = ned_to_body(0.0, 0.0, psi)
     ground_body = np.array([V_FPS, 0.0, 0.0]) + Tl2b @ np.array([*wind_ned, 0.0])
+    steady_body = Tl2b @ np.array([*wind_ned, 0.0])
+    before = np.zeros(6)  # the generator starts calm
     for _ in range(50):
         w = air.step(0.0, 0.0, 0.0, psi, ground_body, ground_body - Tl2b @ air.wind_ned)
-        steady_body = Tl2b @ np.array([*wind_ned, 0.0])
-        np.testing.assert_allclose(w[:3] - steady_body, air.turbulence.path_sample[:3],
-                                   rtol=0.0, atol=1e-12)  # fmt: skip
-        np.testing.assert_allclose(w[3:], air.turbulence.path_sample[3:], rtol=0.0, atol=1e-15)
+        end = air.turbulence.path_sample
+        mean = 0.5 * (before + end)
+        np.testing.assert_allclose(w[:3] - steady_body, mean[:3], rtol=0.0, atol=1e-12)
+        np.testing.assert_allclose(w[3:], mean[3:], rtol=0.0, atol=1e-15)
+        np.testing.assert_allclose(Tl2b @ air.wind_ned - steady_body, end[:3], rtol=0.0,
+                                   atol=1e-12)  # fmt: skip
+        before = end.copy()
     assert np.max(np.abs(air.turbulence.path_sample[:3])) > 1.0
 
 
@@ -540,8 +558,10 @@ def test_the_turbulence_step_in_floats_is_the_matrix_step():
     rng = np.random.default_rng(2)
     for _ in range(600):  # more than one block of the generator
         th, ph, ps, track = rng.uniform(-1.0, 1.0, 4) * np.array([0.5, 1.0, 3.0, 3.0])
-        gust_ned, pqr = a.step(ned_to_body(th, ph, ps), track)
+        gust_ned, _, _ = a.step(ned_to_body(th, ph, ps), track)
         floats = b.step_euler(th, ph, ps, track)
+        pqr = ned_to_body(th, ph, ps) @ path_to_ned(track) @ a.path_sample[3:]
         np.testing.assert_allclose(floats[:3], gust_ned, rtol=0, atol=1e-13)
         np.testing.assert_allclose(floats[3:], pqr, rtol=0, atol=1e-15)
         assert np.array_equal(a.path_sample, b.path_sample)
+        assert np.array_equal(a.path_mean, b.path_mean)

@@ -120,8 +120,9 @@ def test_bias_states_sit_on_the_stated_rows_only():
 
 def test_the_glr_diagnoser_reads_the_flow_relative_to_the_air():
     """Velocities less the gusts, rates less the rotational gusts, as the plant's aerodynamics
-    and free surfaces see them (x̂ is ground-relative)."""
-    from ftcsim.controllers.residual import GLRDiagnoser
+    and free surfaces see them (x̂ is ground-relative); the gusts, laid along the flight path,
+    turned into the model's axes with the estimate's attitude and track."""
+    from ftcsim.controllers.residual import GLRDiagnoser, path_to_stability
     from ftcsim.harness.scenario.actuators import TRANSPORT_ACTUATORS
     from ftcsim.harness.scenario.diagnosis import GLRDiagnosis
     from ftcsim.harness.setup.diagnoser import glr_config
@@ -134,7 +135,9 @@ def test_the_glr_diagnoser_reads_the_flow_relative_to_the_air():
     s = np.zeros(diag.N)
     s[:8] = X_TRIM + rng.standard_normal(8)
     s[8 : 8 + diag.kg] = rng.standard_normal(diag.kg)
-    gust = np.array(cfg.gust_C) @ s[8 : 8 + diag.kg]  # u, v, w, p, q, r gusts
+    gust = np.array(cfg.gust_C) @ s[8 : 8 + diag.kg]  # u, v, w, p, q, r gusts, path axes
+    R = path_to_stability(s[:8])
+    gust = np.concatenate([R @ gust[:3], R @ gust[3:]])
     x_air = diag.air_relative(s)
     np.testing.assert_allclose(x_air[:6], s[:6] - gust, rtol=1e-12, atol=1e-12)
     np.testing.assert_array_equal(x_air[6:], s[6:8])

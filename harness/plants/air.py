@@ -419,6 +419,13 @@ def _dryden_block(Phi, G, C, x, noise, Y):  # pragma: no cover - compiled
             Y[k, i] = s
 
 
+def _lay(y: np.ndarray, track_rad: float) -> tuple[float, float, float, float, float, float]:
+    """A flight-path sample [u, v, w, p, q, r] turned into NED along ``track_rad``, as floats."""
+    c, s = math.cos(track_rad), math.sin(track_rad)  # path_to_ned(track_rad), written out
+    u, v, w, p, q, r = y.tolist()
+    return c * u - s * v, s * u + c * v, w, c * p - s * q, s * p + c * q, r
+
+
 class TurbulenceField:
     """The turbulence of one run, laid along the flight path: the one generator of every plant.
 
@@ -447,37 +454,51 @@ class TurbulenceField:
     def reset(self) -> None:
         """Calm air, the stream rewound: the next :meth:`step` repeats the first."""
         self.generator = DrydenTurbulence(self.par, self.dt_s, stream(self.seed, 1))
-        self.path_sample = np.zeros(6)
+        self.path_sample = np.zeros(6)  # the air at the last step's end (an instant)
+        self.path_mean = np.zeros(6)  # the air the last step's dynamics met (its two ends' mean)
 
-    def step(self, Tl2b: np.ndarray, track_rad: float) -> tuple[np.ndarray, np.ndarray]:
+    def _advance(self) -> None:
+        """The generator's next sample; the step's mean, the trapezoid of its two ends.
+
+        The samples are exact at the step instants, but the plant's integrator holds the air
+        over a step: the mean of the step's ends holds it centred on the step, where the end's
+        sample held would lead the air by half a step (docs/fdi.md, "Why severe air raised false
+        alarms": in severe air that lead alone left the GLR filter's pitch- and yaw-rate
+        innovations coloured).
+        """
+        y = self.generator.step()
+        self.path_mean = 0.5 * (self.path_sample + y)
+        self.path_sample = y
+
+    def step(self, Tl2b: np.ndarray, track_rad: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Advance one step along the track ``track_rad`` at the attitude ``Tl2b`` (NED to body).
 
         Returns
         -------
         tuple of ndarray
-            The gust velocity in NED (3,), ft/s, and the rotational gusts in body axes (3,), rad/s
-            (aero rate = body rate − gust rate).
+            The gust velocity in NED (3,), ft/s, at the step's end (the air the next measurement
+            meets); the step's mean gust velocity in NED (3,), ft/s, and mean rotational gusts
+            in body axes (3,), rad/s (aero rate = body rate − gust rate): what the step's
+            dynamics meet.
         """
-        un, ue, ud, pn, pe, pd = self._step_ned(track_rad)
-        return np.array([un, ue, ud]), Tl2b @ np.array([pn, pe, pd])
-
-    def _step_ned(self, track_rad: float) -> tuple[float, float, float, float, float, float]:
-        """Advance the generator; its sample turned from the path axes into NED, as floats."""
-        y = self.generator.step()
-        self.path_sample = y
-        c, s = math.cos(track_rad), math.sin(track_rad)  # path_to_ned(track_rad), written out
-        u, v, w, p, q, r = y.tolist()
-        return c * u - s * v, s * u + c * v, w, c * p - s * q, s * p + c * q, r
+        self._advance()
+        un, ue, ud, _, _, _ = _lay(self.path_sample, track_rad)
+        mn, me, md, pn, pe, pd = _lay(self.path_mean, track_rad)
+        return np.array([un, ue, ud]), np.array([mn, me, md]), Tl2b @ np.array([pn, pe, pd])
 
     def step_euler(
         self, theta_rad: float, phi_rad: float, psi_rad: float, track_rad: float
     ) -> tuple[float, float, float, float, float, float]:
-        """:meth:`step` at the attitude (θ, φ, ψ), in plain floats (JSBSim's per-frame call).
+        """The step's end sample at the attitude (θ, φ, ψ), in plain floats (JSBSim's call).
 
-        Returns the NED gust velocity (ft/s) and the body-axis rotational gusts (rad/s) as six
-        floats: ``step(ned_to_body(θ, φ, ψ), χ)`` to rounding, without building any array.
+        Returns the NED gust velocity (ft/s) and the body-axis rotational gusts (rad/s) at the
+        step's end as six floats, without building any array. A JSBSim frame meets one air for
+        its forces and its air data alike, the sample written at the frame's start (JSBSim's
+        frame convention, kept: over the frame it leads the air by half a step, where the native
+        plants' integrator holds the step's mean, :meth:`step`).
         """
-        un, ue, ud, pn, pe, pd = self._step_ned(track_rad)
+        self._advance()
+        un, ue, ud, pn, pe, pd = _lay(self.path_sample, track_rad)
         cth, sth = math.cos(theta_rad), math.sin(theta_rad)
         cph, sph = math.cos(phi_rad), math.sin(phi_rad)
         cps, sps = math.cos(psi_rad), math.sin(psi_rad)
@@ -535,7 +556,9 @@ class AirMass:
     Per plant step, from the state at its start: the turbulence advances one step along the
     flight path (:class:`TurbulenceField`), each gust's 1−cos factor is evaluated (a gust's
     direction is fixed in NED at its first step), and the total NED wind and the rotational
-    gusts are turned into body axes with the current attitude.
+    gusts are turned into body axes with the current attitude. The step's dynamics meet the
+    turbulence's mean over the step (:meth:`TurbulenceField.step`); :attr:`wind_ned` is the
+    wind at the step's end, the instant the next measurement is taken.
 
     Parameters
     ----------
@@ -574,6 +597,8 @@ class AirMass:
     ) -> np.ndarray:
         """Advance the air one step at time ``t_s``; return [u_w, v_w, w_w, p_g, q_g, r_g] (body).
 
+        The returned wind is what the step's dynamics meet (the turbulence's step mean).
+
         ``ground_uvw_body`` (the ground-relative velocity at the step's start) sets the track the
         turbulence is laid along; ``air_uvw_body`` (the air-relative one) orients wind-axis gusts.
         """
@@ -588,13 +613,15 @@ class AirMass:
             item[2] = j + 1
         self._running = [it for it in self._running if it[2] * self.dt_s <= it[0].length_s]
         pqr = np.zeros(3)
+        held = wind
         if self.turbulence is not None:
             track = track_azimuth_rad(Tl2b.T @ np.asarray(ground_uvw_body), self._steady)
-            gust_ned, pqr = self.turbulence.step(Tl2b, track)
-            wind += gust_ned
+            gust_end, gust_mean, pqr = self.turbulence.step(Tl2b, track)
+            held = wind + gust_mean
+            wind = wind + gust_end
         self.wind_ned = wind
         self.turb_pqr_body = pqr
-        return np.concatenate([Tl2b @ wind, pqr])
+        return np.concatenate([Tl2b @ held, pqr])
 
     @staticmethod
     def _gust_direction_ned(g: GustSection, Tl2b: np.ndarray, air_uvw_body) -> np.ndarray:
