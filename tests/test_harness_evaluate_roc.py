@@ -60,7 +60,7 @@ def test_the_roc_of_one_run_is_what_runs_at_other_rates_do(quiet_run):
     assert roc["stated_per_h"] == 0.01 and roc["fault_s"] == 10.0
     assert diag.alarms == [] and roc["own_alarm_s"] is None  # the slow case: none at 0.01/h
     assert roc["rates"]["at_0p001_per_h"] is None  # below the run's own rate: not read
-    # the two rates whose first alarms differ (measured: 18.0 s and 10.75 s)
+    # the two rates whose first alarms differ (measured: 18.0 s and 13.0 s)
     for rate in (0.1, 1000.0):
         predicted = roc["rates"][roc_rate_key(rate)]
         assert predicted["first_alarm_s"] is not None

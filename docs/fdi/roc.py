@@ -611,6 +611,36 @@ def _poisson_p(n: int, mean: float) -> float:
     return float(scipy.stats.poisson.sf(n - 1, mean)) if n > 0 else 1.0
 
 
+_LONG_HEADER = (
+    "| configuration | flights | λ (per h) | first alarms n in T h (95 % UCL per h) | "
+    "evaluations below λ | union bound λT | p (count ≥ observed at λT) |\n"
+    "|---|---|---|---|---|---|---|"
+)
+
+
+def _long_rows(label: str, free: list[dict]) -> list[tuple[int, float]]:
+    """Print one group's rows of the over-hours table; return its (exceedances, hours) per λ."""
+    e = [exceedances(free, x) for x in ROC_RATES_PER_H]
+    for x, (ne, he) in zip(ROC_RATES_PER_H, e, strict=True):
+        n, h = false_alarms(free, x)
+        print(f"| {label} | {len(free)} | {x:g} | {_fa_cell(n, h)} | {ne} | "
+              f"{x * he:.3g} | {_poisson_p(ne, x * he):.3g} |")  # fmt: skip
+    return e
+
+
+def jsbsim_false_alarms(runs: list[dict]) -> None:
+    """The over-hours table of glr-false-alarms-jsbsim: each configuration (arm) and air."""
+    print("\n#### False alarms on the JSBSim plant (glr-false-alarms-jsbsim)\n")
+    print(_LONG_HEADER)
+    free = _unique_free(runs)
+    for arm in sorted({r["law"] for r in free}):
+        for sev in SEVERITIES:
+            key = "mismatch.turbulence.severity"
+            g = [r for r in free if r["law"] == arm and r["values"][key] == sev]
+            if g:
+                _long_rows(f"{arm}, {sev} air", g)
+
+
 def long_flight(groups: dict[str, dict[str, list[dict]]], out: Path) -> None:
     """``false-alarms-long.png`` and its table: hours of fault-free flight, each rate tested.
 
@@ -624,21 +654,15 @@ def long_flight(groups: dict[str, dict[str, list[dict]]], out: Path) -> None:
     axes = np.atleast_1d(axes)
     print("\n#### False alarms over hours of fault-free flight (glr-false-alarms-long, "
           "glr-false-alarms-mismatch-robust-long)\n")  # fmt: skip
-    print("| configuration | flights | λ (per h) | first alarms n in T h (95 % UCL per h) | "
-          "evaluations below λ | union bound λT | p (count ≥ observed at λT) |")  # fmt: skip
-    print("|---|---|---|---|---|---|---|")
+    print(_LONG_HEADER)
     for ax, (config, by_label) in zip(axes, groups.items(), strict=True):
         colours = dict(zip(by_label, ("tab:green", "tab:orange", "tab:purple", "tab:blue"),
                            strict=False))  # fmt: skip
         _fa_panel(ax, by_label, colours)
         for label, free in by_label.items():
-            e = [exceedances(free, x) for x in lam]
+            e = _long_rows(f"{config}, {label}", free)
             ax.plot(lam, [n / h if n else np.nan for n, h in e], "x--", color=colours[label],
                     alpha=0.6, label=f"{label}: evaluations below λ per hour")  # fmt: skip
-            for x, (ne, he) in zip(lam, e, strict=True):
-                n, h = false_alarms(free, x)
-                print(f"| {config}, {label} | {len(free)} | {x:g} | {_fa_cell(n, h)} | {ne} | "
-                      f"{x * he:.3g} | {_poisson_p(ne, x * he):.3g} |")  # fmt: skip
         hours = sum(exceedances(f, lam[0])[1] for f in by_label.values())
         ax.set_title(f"{config}: {sum(map(len, by_label.values()))} fault-free flights, "
                      f"{hours:.2f} h watched")  # fmt: skip
@@ -800,6 +824,8 @@ def main() -> None:
             "designed for severe air": records(res / "glr-roc-severe-design"),
         }
         design_compare(by_design)
+    if (res / "glr-false-alarms-jsbsim").is_dir():
+        jsbsim_false_alarms(records(res / "glr-false-alarms-jsbsim"))
     if (res / "glr-npa-vs-assumed").is_dir():
         npa(records(res / "glr-npa-vs-assumed"))
 

@@ -30,8 +30,10 @@ One generator flies on every plant (:class:`TurbulenceField`): :class:`DrydenTur
 MIL-F-8785C forming filters (u first order; v, w second order; p first order with the
 MIL-F-8785C σ_p; q_g = −(s/V)/(1 + 4bs/(πV)) w_g and r_g = +(s/V)/(1 + 3bs/(πV)) v_g),
 discretized exactly for the plant step (matrix exponential and the Van Loan covariance), driven
-by the scenario's seeded numpy stream. The native plants add it to their wind (:class:`AirMass`);
-the JSBSim plant writes it into JSBSim each step, its own turbulence off
+by the scenario's seeded numpy stream. The native plants add it to their wind (:class:`AirMass`),
+their integrator holding over each step the mean of the samples at its two ends (centred on the
+step) and their measurements taking the sample at the instant; the JSBSim plant writes the
+step's end sample into JSBSim each frame, its own turbulence off
 (:mod:`ftcsim.harness.plants.jsbsim`). So one seed is one air sample on every plant.
 
 Signs of the rotational gusts. Both plants take the aerodynamic rates as the body rates minus the
