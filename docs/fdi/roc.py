@@ -638,7 +638,7 @@ def jsbsim_false_alarms(runs: list[dict]) -> None:
             key = "mismatch.turbulence.severity"
             g = [r for r in free if r["law"] == arm and r["values"][key] == sev]
             if g:
-                _long_rows(f"{arm}, {sev} air", g)
+                _long_rows(f"{arm or 'plain'}, {sev} air", g)
 
 
 def long_flight(groups: dict[str, dict[str, list[dict]]], out: Path) -> None:

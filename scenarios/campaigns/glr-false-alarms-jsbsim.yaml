@@ -16,8 +16,7 @@ sampling: {method: mc, n: 4, seed: 37}
 vary:
   - {path: mismatch.turbulence.severity, label: turbulence, dist: grid, values: [light, moderate]}
   - {path: mismatch.seed, label: seed, dist: integers, low: 0, high: 2147483647}
-laws:
-  - {label: plain, set: {}}
+laws:  # the base is the plain test
   - {label: robust, set: {diagnosis.model_uncertainty: {lateral: 0.3, longitudinal: 0.35, control: 0.15}, diagnosis.bias_sigma: {U_fps2: 0.5, W_fps2: 5.0, Q_radps2: 0.2}, diagnosis.bias_tau_s: 600.0}}
 report:
   metric: roc.rates.at_1000_per_h.exceedances
