@@ -826,6 +826,11 @@ def main() -> None:
         design_compare(by_design)
     if (res / "glr-false-alarms-jsbsim").is_dir():
         jsbsim_false_alarms(records(res / "glr-false-alarms-jsbsim"))
+    if (res / "glr-false-alarms-jsbsim-severe-design").is_dir():
+        print("\nDesigned for severe air, in severe air, on JSBSim:\n")
+        print(_LONG_HEADER)
+        sev = records(res / "glr-false-alarms-jsbsim-severe-design")
+        _long_rows("plain, severe air", _unique_free(sev))
     if (res / "glr-npa-vs-assumed").is_dir():
         npa(records(res / "glr-npa-vs-assumed"))
 
