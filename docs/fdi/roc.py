@@ -831,6 +831,13 @@ def main() -> None:
         print(_LONG_HEADER)
         sev = records(res / "glr-false-alarms-jsbsim-severe-design")
         _long_rows("plain, severe air", _unique_free(sev))
+    more = res / "glr-false-alarms-mismatch-robust-more"
+    if more.is_dir():  # longitudinal ±30 % and the flight-condition sets, robust
+        print("\n#### False alarms, robust, longitudinal ±30 % and flight condition\n")
+        print(_LONG_HEADER)
+        free = _unique_free(records(more))
+        for arm in sorted({r["law"] for r in free}):
+            _long_rows(arm or "nominal plant", [r for r in free if r["law"] == arm])
     if (res / "glr-npa-vs-assumed").is_dir():
         npa(records(res / "glr-npa-vs-assumed"))
 
