@@ -51,12 +51,12 @@ class InlinePool:
     """A pool that flies each task at once in this process (so a monkeypatch reaches the runs).
 
     ``batch_budget_s`` and ``sizes`` make it hand a campaign batches as a Dask cluster does
-    (``None``: one run a task, as local processes); ``tasks`` counts the runs of each task.
+    (by default one run a task, as local processes); ``tasks`` counts the runs of each task.
     """
 
     description, workers = "this process", 1
 
-    def __init__(self, batch_budget_s: float | None = None, sizes: list[int] | None = None):
+    def __init__(self, batch_budget_s: float = 0.0, sizes: list[int] | None = None):
         self.batch_budget_s, self._sizes, self.tasks = batch_budget_s, sizes, []
 
     def batch_sizes(self, n: int) -> list[int]:
@@ -66,7 +66,7 @@ class InlinePool:
     def submit(self, fn, *args, key=None):
         import concurrent.futures as cf
 
-        self.tasks.append(len(args[0]) if isinstance(args[0], list) else 1)
+        self.tasks.append(len(args[0]))  # run_records(tasks, budget_s)
         fut = cf.Future()
         fut.set_result(fn(*args))
         return fut

@@ -628,17 +628,21 @@ def _long_rows(label: str, free: list[dict]) -> list[tuple[int, float]]:
     return e
 
 
-def jsbsim_false_alarms(runs: list[dict]) -> None:
-    """The over-hours table of glr-false-alarms-jsbsim: each configuration (arm) and air."""
-    print("\n#### False alarms on the JSBSim plant (glr-false-alarms-jsbsim)\n")
+def hours_table(title: str, runs: list[dict], base: str) -> None:
+    """Print an over-hours table of one campaign: a block of rows per arm and air.
+
+    ``base`` names the arm of the campaign's own scenario; the air is named where the campaign
+    varies it.
+    """
+    print(f"\n#### {title}\n")
     print(_LONG_HEADER)
-    free = _unique_free(runs)
-    for arm in sorted({r["law"] for r in free}):
-        for sev in SEVERITIES:
-            key = "mismatch.turbulence.severity"
-            g = [r for r in free if r["law"] == arm and r["values"][key] == sev]
-            if g:
-                _long_rows(f"{arm or 'plain'}, {sev} air", g)
+    key = "mismatch.turbulence.severity"
+    groups: dict[tuple[str, str | None], list[dict]] = {}
+    for r in _unique_free(runs):
+        groups.setdefault((r["law"], r["values"].get(key)), []).append(r)
+    order = {sev: i for i, sev in enumerate(SEVERITIES)}
+    for (arm, sev), free in sorted(groups.items(), key=lambda kv: (kv[0][0], order.get(kv[0][1]))):
+        _long_rows(f"{arm or base}" + (f", {sev} air" if sev else ""), free)
 
 
 def long_flight(groups: dict[str, dict[str, list[dict]]], out: Path) -> None:
@@ -824,20 +828,15 @@ def main() -> None:
             "designed for severe air": records(res / "glr-roc-severe-design"),
         }
         design_compare(by_design)
-    if (res / "glr-false-alarms-jsbsim").is_dir():
-        jsbsim_false_alarms(records(res / "glr-false-alarms-jsbsim"))
-    if (res / "glr-false-alarms-jsbsim-severe-design").is_dir():
-        print("\nDesigned for severe air, in severe air, on JSBSim:\n")
-        print(_LONG_HEADER)
-        sev = records(res / "glr-false-alarms-jsbsim-severe-design")
-        _long_rows("plain, severe air", _unique_free(sev))
-    more = res / "glr-false-alarms-mismatch-robust-more"
-    if more.is_dir():  # longitudinal ±30 % and the flight-condition sets, robust
-        print("\n#### False alarms, robust, longitudinal ±30 % and flight condition\n")
-        print(_LONG_HEADER)
-        free = _unique_free(records(more))
-        for arm in sorted({r["law"] for r in free}):
-            _long_rows(arm or "nominal plant", [r for r in free if r["law"] == arm])
+    for name, title, base in (
+        ("glr-false-alarms-jsbsim", "False alarms on the JSBSim plant", "plain"),
+        ("glr-false-alarms-jsbsim-severe-design",
+         "On JSBSim, designed for severe air, in severe air", "plain"),
+        ("glr-false-alarms-mismatch-robust-more",
+         "False alarms, robust, longitudinal ±30 % and flight condition", "nominal plant"),
+    ):  # fmt: skip
+        if (res / name).is_dir():
+            hours_table(f"{title} ({name})", records(res / name), base)
     if (res / "glr-npa-vs-assumed").is_dir():
         npa(records(res / "glr-npa-vs-assumed"))
 

@@ -98,9 +98,10 @@ def run_record(task: dict) -> dict:
 def run_records(tasks: list[dict], budget_s: float) -> list[dict]:
     """Fly ``tasks`` in order until ``budget_s`` of wall time is spent (top-level: in workers).
 
-    A batch for a pool whose per-task cost is not small beside a run (a Dask cluster's round
-    trip): it returns the records of the runs it flew, at least one; the caller submits the
-    rest again. An interrupted batch loses at most about ``budget_s`` of finished runs.
+    A campaign's task: it returns the records of the runs it flew, at least one, and the caller
+    submits the rest again. Batches pay off where a task's round trip is not small beside a run
+    (a Dask cluster's); a local pool hands one run a task (budget 0). An interrupted batch loses
+    at most about ``budget_s`` of finished runs.
     """
     t0 = time.perf_counter()
     records = []
@@ -245,12 +246,9 @@ def run_campaign(
         futures: dict[Any, list[RunSpec]] = {}  # future -> the runs of its batch
 
         def submit(batch: list[RunSpec]) -> None:
+            tasks = [task_for(lc, spec) for spec in batch]
             key = f"{lc.digest[:8]}-{batch[0].id}"
-            if pool.batch_budget_s is None:  # one run a task
-                futures[pool.submit(run_record, task_for(lc, batch[0]), key=key)] = batch
-            else:
-                tasks = [task_for(lc, spec) for spec in batch]
-                futures[pool.submit(run_records, tasks, pool.batch_budget_s, key=key)] = batch
+            futures[pool.submit(run_records, tasks, pool.batch_budget_s, key=key)] = batch
 
         start = 0
         for size in pool.batch_sizes(len(missing)):
@@ -271,7 +269,7 @@ def run_campaign(
                         broken = True
                         break
                     continue
-                records = [result] if pool.batch_budget_s is None else result
+                records = result
                 rest = batch[len(records) :]  # the batch's budget ran out before these
                 for i in range(0, len(rest), len(records)):  # batches of what fitted the budget
                     submit(rest[i : i + len(records)])

@@ -28,9 +28,9 @@ class Pool(Protocol):
 
     description: str
     workers: int
-    #: None: a campaign submits one run a task; otherwise runs in batches, each flown until this
-    #: much wall time is spent (:func:`ftcsim.harness.campaign.execute.run_records`)
-    batch_budget_s: float | None
+    #: A campaign's task flies its batch (:meth:`batch_sizes`) until this much wall time is spent
+    #: (:func:`ftcsim.harness.campaign.execute.run_records`; 0: one run, whatever the batch)
+    batch_budget_s: float
 
     def batch_sizes(self, n: int) -> list[int]:
         """The sizes of the batches in which a campaign first submits ``n`` runs."""
@@ -62,7 +62,7 @@ class LocalPool:
         Number of processes.
     """
 
-    batch_budget_s = None  # a process pool's round trip is ~0.1 ms: one run a task
+    batch_budget_s = 0.0  # a process pool's round trip is ~0.1 ms: one run a task
 
     def __init__(self, workers: int) -> None:
         self.workers = workers
@@ -107,8 +107,8 @@ class LocalPool:
 #: its worker as ``benchmarks/campaign.py``'s ``run_in_*`` are): in a default worker the run's
 #: own thread spent ~10 % more CPU time than in a process-pool worker, and the worker's other
 #: threads another ~5 %; with these settings the other threads took ~2-3 %, and the run 0.97-1.01
-#: of its process-pool time in two benchmark invocations (1.16 and 1.28 in two others: a cause
-#: not found, see the README). A cluster the user starts
+#: of its process-pool time in two benchmark invocations (1.16 and 1.28 in two others: time off
+#: the CPU when both workers are busy, see the README). A cluster the user starts
 #: (``--scheduler``) keeps its own settings: the README ("Running, interrupting, resuming") says
 #: which to set there.
 LOCAL_CLUSTER_CONFIG: dict[str, Any] = {
