@@ -8,7 +8,17 @@ through :func:`ftcsim.harness.campaign.execute.run_campaign`, the code path of `
 - ``local_1_s``, ``local_2_s``: one and two local worker processes;
 - ``dask_2_s``: a LocalCluster of two single-threaded workers;
 - ``speedup_2_workers = local_1_s / local_2_s`` (target ≥ 1.8 on two free cores);
-- ``dask_over_local = dask_2_s / local_2_s`` (target ≤ 1.05, issue 18);
+- ``dask_over_local = dask_2_s / local_2_s`` (best of each) and ``dask_over_local_median`` (the
+  median of each round's ratio);
+- ``run_share_*``: the part of the pool's cores that went into runs, ``Σ CPU time of each worker's
+  run thread / (workers × wall)`` (the kernel's per-thread clock, ``/proc/<pid>/task/<tid>/
+  schedstat``; medians over the rounds), and ``dask_over_local_run_share = run_share_local_2 /
+  run_share_dask_2`` (median of each round's ratio; target ≤ 1.05, issue 18). Dask's costs are
+  all in it (its scheduler, client and event loops taking the cores from the runs, workers
+  waiting for tasks, an uneven end); the speed of the machine is not, which on the shared 2-core
+  VM wanders from one second to the next (the same pure-CPU loop's work per CPU second, in 1 s
+  windows of two processes over 30 s: 0.81-1.66 of its median, with no steal time) and moved
+  the wall-time ratio from 0.74 to 1.37 between rounds of one invocation;
 - ``runs_per_s``: runs per second with two local processes;
 - ``identical``: the three campaigns stored byte-identical records.
 
@@ -45,15 +55,16 @@ disturbs far less than the wall time; ``plant_runs`` also has the wall-time rate
 Each time runs from the first submission to the last result. The three pools are opened and
 warmed (every worker has imported the code and flown one whole NPA run of the campaign, so the
 first-call costs of the fault and the accommodation are paid) before any clock starts, and their
-start-up is reported apart (``startup_*_s``). With ``--repeat R`` the pools take turns R times
-(campaign, then pure-CPU task, on each pool in turn), so that a change of the machine's load hits
-all of them; each time reported is the best of its R (``rounds`` has them all, and each round's
-own ratios). BLAS is pinned
-to one thread in every worker (``OMP_NUM_THREADS=1`` and friends, inherited), as the benchmarks
-do. Times are context only; the ratios are the result, each measured within this one invocation.
-The script runs the code of the tree it lies in, or of the checkout ``--tree DIR`` (its root goes
-first on ``sys.path``, ahead of any installed ftcsim; ``code`` reports the harness the workers
-imported, and the script fails if it is another tree's).
+start-up is reported apart (``startup_*_s``). With ``--repeat R`` the pools take turns R times,
+so that a change of the machine's load hits all of them: in each round the three campaigns back
+to back, then the three pure-CPU tasks, then the probes, the pools in turn forwards and backwards
+(ABBA: a steady drift cancels over two rounds; local_2 and dask_2 always adjacent); each time
+reported is the best of its R (``rounds`` has them all, and each round's own ratios). BLAS is
+pinned to one thread in every worker (``OMP_NUM_THREADS=1`` and friends, inherited), as the
+benchmarks do. Times are context only; the ratios are the result, each measured within this one
+invocation. The script runs the code of the tree it lies in, or of the checkout ``--tree DIR``
+(its root goes first on ``sys.path``, ahead of any installed ftcsim; ``code`` reports the harness
+the workers imported, and the script fails if it is another tree's).
 
 Usage: ``python benchmarks/campaign.py [--samples N] [--repeat R] [--plant-runs N] [--tree DIR]
 [--json]``.
@@ -175,27 +186,42 @@ class _Pool:
         from ftcsim.harness.campaign.execute import run_record, task_for
         from ftcsim.harness.campaign.pools import PoolHandle
 
+        before = _descendants()
         t0 = time.perf_counter()
         self.pool = open_pool()
         warm = task_for(lc, lc.runs[-1])  # a whole run (NPA): imports and first-call costs
         records = self.pool.map(run_record, [warm] * 2 * max(self.pool.workers, 1))
         assert all(r["status"] == "ok" for r in records), records[0]["reason"]
         self.startup_s = time.perf_counter() - t0
+        self.pids = _descendants() - before  # its worker processes (started by the warm-up)
         self.code = sorted(set(self.pool.map(_code_of, range(2 * max(self.pool.workers, 1)))))
         self.handle = PoolHandle(lambda: self.pool)
 
-    def campaign(self, lc, folder: Path, campaign_file: Path) -> tuple[float, dict]:
-        """The campaign's wall time into ``folder``, and its records' bytes by file name."""
+    def campaign(self, lc, folder: Path, campaign_file: Path) -> tuple[float, dict, float | None]:
+        """The campaign's wall time into ``folder``, its records' bytes by file name, run share.
+
+        The run share is the CPU time of the thread flying the runs in each worker (its busiest),
+        summed, over ``workers × wall``: the part of the pool's cores that went into runs. Where
+        the scheduler's clock is not readable (no ``/proc/<pid>/task/<tid>/schedstat``): None.
+        """
         from ftcsim.harness.campaign.execute import manifest_of, run_campaign
         from ftcsim.harness.campaign.store import CampaignStore
 
         store = CampaignStore(folder)
         store.create(manifest_of(lc, campaign_file))
+        cpu_0 = _thread_cpu_s(self.pids)
         t0 = time.perf_counter()
         outcome = run_campaign(lc, store, self.handle, progress=False)
         wall = time.perf_counter() - t0
+        cpu_1 = _thread_cpu_s(self.pids)
         assert outcome.ran == len(lc.runs) and not outcome.lost
-        return wall, {p.name: p.read_bytes() for p in sorted(store.records.glob("*.json"))}
+        share = None
+        if cpu_0 and cpu_1:
+            busiest = {}  # pid -> CPU of its busiest thread over the campaign
+            for (pid, tid), c in cpu_1.items():
+                busiest[pid] = max(busiest.get(pid, 0.0), c - cpu_0.get((pid, tid), 0.0))
+            share = sum(busiest.values()) / (self.pool.workers * wall)
+        return wall, {p.name: p.read_bytes() for p in sorted(store.records.glob("*.json"))}, share
 
     def cpu(self, units: int, items: int) -> tuple[float, list[float]]:
         """The pure-CPU task's wall time (submitted as the campaign submits), and its results."""
@@ -227,7 +253,7 @@ def _runs_per_core_s(pool: _Pool, folder: Path, plant: str, runs: int) -> dict:
     warm = task_for(lc, lc.runs[0])  # the plant's first-call costs (a JSBSim model's build)
     assert pool.pool.map(run_record, [warm])[0]["status"] == "ok"
     cpu_0 = pool.pool.map(_process_time, [0])[0]
-    wall, records = pool.campaign(lc, folder / "store", path)
+    wall, records, _ = pool.campaign(lc, folder / "store", path)
     cpu = pool.pool.map(_process_time, [0])[0] - cpu_0
     statuses = [json.loads(b)["status"] for b in records.values()]
     return {
@@ -249,7 +275,7 @@ def _per_thousand(pool: _Pool, folder: Path, runs: int) -> dict:
     lc = load_campaign(path)
     warm = task_for(lc, lc.runs[0])  # each worker's JSBSim model built before the clock starts
     assert all(r["status"] == "ok" for r in pool.pool.map(run_record, [warm] * 4))
-    wall, records = pool.campaign(lc, folder / "store", path)
+    wall, records, _ = pool.campaign(lc, folder / "store", path)
     statuses = [json.loads(b)["status"] for b in records.values()]
     return {
         "runs": runs,
@@ -263,6 +289,36 @@ def _per_thousand(pool: _Pool, folder: Path, runs: int) -> dict:
 def _process_time(_: int) -> float:
     """The CPU time of the worker it runs in (top-level: it runs in workers)."""
     return time.process_time()
+
+
+def _descendants() -> set[int]:
+    """The process ids below this one (Linux ``/proc``; empty elsewhere)."""
+    children = {}
+    for entry in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            text = entry.read_text()
+        except OSError:
+            continue
+        ppid = int(text.rsplit(")", 1)[1].split()[1])  # after the command name, which may hold ")"
+        children.setdefault(ppid, []).append(int(entry.parent.name))
+    found, todo = set(), [os.getpid()]
+    while todo:
+        for child in children.get(todo.pop(), []):
+            found.add(child)
+            todo.append(child)
+    return found
+
+
+def _thread_cpu_s(pids: set[int]) -> dict[tuple[int, int], float]:
+    """Each thread's time on a CPU (s) from the kernel's scheduler statistics (ns resolution)."""
+    out = {}
+    for pid in pids:
+        for stat in Path(f"/proc/{pid}/task").glob("*/schedstat"):
+            try:
+                out[(pid, int(stat.parent.name))] = int(stat.read_text().split()[0]) * 1e-9
+            except (OSError, ValueError, IndexError):
+                continue
+    return out
 
 
 def main() -> None:
@@ -285,6 +341,7 @@ def main() -> None:
 
     names = ("local_1", "local_2", "dask_2")
     wall = {n: [] for n in names}
+    share = {n: [] for n in names}  # the part of the pool's cores spent flying runs
     cpu = {n: [] for n in names}
     inside = {n: [] for n in names}  # (wall, thread CPU) of probe runs timed inside the workers
     loads = []  # the 1-min load average after each round
@@ -303,16 +360,22 @@ def main() -> None:
         units = None
         try:
             for r in range(args.repeat):  # the pools take turns: a change of load hits all
-                for name, pool in pools.items():
-                    w, rec = pool.campaign(lc, tmp / f"{name}-{r}", path)
+                # back to back, in turn forwards and backwards (ABBA: a steady drift of the
+                # machine's speed cancels over two rounds); local_2 and dask_2 always adjacent
+                order = names if r % 2 == 0 else names[::-1]
+                for name in order:
+                    w, rec, sh = pools[name].campaign(lc, tmp / f"{name}-{r}", path)
                     if units is None:  # one item lasts as long as a mean run of one process
                         units = _units_for(w / items)
-                    c, res = pool.cpu(units, items)
-                    inside[name].extend(pool.run_times(probe))
                     wall[name].append(w)
-                    cpu[name].append(c)
+                    share[name].append(sh)
                     records.append(rec)
+                for name in order:
+                    c, res = pools[name].cpu(units, items)
+                    cpu[name].append(c)
                     results.append(res)
+                for name in order:
+                    inside[name].extend(pools[name].run_times(probe))
                 loads.append(os.getloadavg()[0])
             for plant in ("nonlinear", "jsbsim") if args.plant_runs > 0 else ():
                 plants[plant] = _runs_per_core_s(
@@ -337,6 +400,11 @@ def main() -> None:
         "dask_2_s": best["dask_2"],
         "speedup_2_workers": speedup,
         "dask_over_local": best["dask_2"] / best["local_2"],
+        "dask_over_local_median": statistics.median(
+            d / lo for d, lo in zip(wall["dask_2"], wall["local_2"], strict=True)
+        ),
+        **{f"run_share_{n}": _median_or_none(share[n]) for n in names},
+        "dask_over_local_run_share": _median_or_none(_share_ratios(share)),
         "runs_per_s": items / best["local_2"],
         "cpu_item_s": wall["local_1"][0] / items,
         "cpu_units": units,
@@ -355,7 +423,15 @@ def main() -> None:
         "plant_runs": plants,
         "jsbsim_hard_60s_s_per_1000_runs_2_workers": thousand.get("s_per_1000_runs"),
         "thousand": thousand,
-        "rounds": {"wall_s": wall, "cpu_s": cpu, **_round_ratios(wall, cpu), "load_1min": loads},
+        "rounds": {
+            "order": [list(names if r % 2 == 0 else names[::-1]) for r in range(args.repeat)],
+            "wall_s": wall,
+            "run_share": share,
+            "cpu_s": cpu,
+            **_round_ratios(wall, cpu),
+            "dask_over_local_run_share": _share_ratios(share),
+            "load_1min": loads,
+        },
         "startup_local_1_s": pools["local_1"].startup_s,
         "startup_local_2_s": pools["local_2"].startup_s,
         "startup_dask_2_s": pools["dask_2"].startup_s,
@@ -385,6 +461,17 @@ def _round_ratios(wall: dict, cpu: dict) -> dict:
     }
 
 
+def _share_ratios(share: dict) -> list[float | None]:
+    """Each round's run share of local_2 over dask_2's (None where it was not readable)."""
+    pairs = zip(share["local_2"], share["dask_2"], strict=True)
+    return [lo / d if lo and d else None for lo, d in pairs]
+
+
+def _median_or_none(values: list) -> float | None:
+    known = [v for v in values if v is not None]
+    return statistics.median(known) if known else None
+
+
 def _median_ratio(a: list, b: list, k: int) -> float:
     """The median of ``a``'s k-th times over the median of ``b``'s (the same probe tasks)."""
     return statistics.median(x[k] for x in a) / statistics.median(x[k] for x in b)
@@ -406,7 +493,16 @@ def _show(out: dict) -> None:
     print(f"  ceiling_2_workers   = {out['ceiling_2_workers']:.3f}  (pure-CPU task)")
     print(f"  speedup_fraction_of_ceiling      = {out['speedup_fraction_of_ceiling']:.3f}")
     print(f"  dask_speedup_fraction_of_ceiling = {out['dask_speedup_fraction_of_ceiling']:.3f}")
-    print(f"  dask_over_local     = {out['dask_over_local']:.3f}  (target <= 1.05)")
+    rounds = out["rounds"]
+    print(f"  dask_over_local     = {out['dask_over_local']:.3f}  (best of each; per round "
+          f"{', '.join(f'{x:.3f}' for x in rounds['dask_over_local'])}; median "
+          f"{out['dask_over_local_median']:.3f})")  # fmt: skip
+    if out["dask_over_local_run_share"] is not None:
+        print(f"  run share of the cores: local {out['run_share_local_2']:.3f}, Dask "
+              f"{out['run_share_dask_2']:.3f} (medians); dask_over_local_run_share = "
+              f"{out['dask_over_local_run_share']:.3f}  (target <= 1.05; per round "
+              f"{', '.join(f'{x:.3f}' for x in rounds['dask_over_local_run_share'] if x)})"
+              )  # fmt: skip
     print(f"  cpu_dask_over_local = {out['cpu_dask_over_local']:.3f}")
     print(f"  a run inside a worker (median of {len(out['rounds']['wall_s']['local_1']) * 8}): "
           f"local {out['run_in_local_2_ms']:.1f} ms, Dask {out['run_in_dask_2_ms']:.1f} ms; "

@@ -51,22 +51,25 @@ class InlinePool:
     """A pool that flies each task at once in this process (so a monkeypatch reaches the runs).
 
     ``batch_budget_s`` and ``sizes`` make it hand a campaign batches as a Dask cluster does
-    (by default one run a task, as local processes); ``tasks`` counts the runs of each task.
+    (by default one run a task, as local processes); ``tasks`` counts the runs of each task,
+    ``priorities`` has the priority each was submitted with.
     """
 
     description, workers = "this process", 1
 
     def __init__(self, batch_budget_s: float = 0.0, sizes: list[int] | None = None):
-        self.batch_budget_s, self._sizes, self.tasks = batch_budget_s, sizes, []
+        self.batch_budget_s, self._sizes = batch_budget_s, sizes
+        self.tasks, self.priorities = [], []
 
     def batch_sizes(self, n: int) -> list[int]:
         assert self._sizes is None or sum(self._sizes) == n
         return [1] * n if self._sizes is None else self._sizes
 
-    def submit(self, fn, *args, key=None):
+    def submit(self, fn, *args, key=None, priority=0):
         import concurrent.futures as cf
 
         self.tasks.append(len(args[0]))  # run_records(tasks, budget_s)
+        self.priorities.append(priority)
         fut = cf.Future()
         fut.set_result(fn(*args))
         return fut

@@ -37,6 +37,33 @@ def test_a_local_cluster_started_here_has_no_profiler_and_slow_ticks_in_its_work
     assert "heartbeat" in got["callbacks"]  # the worker still reports to its scheduler
 
 
+def _started_at(_: int) -> float:
+    import time
+
+    start = time.monotonic()  # one clock for the machine's processes (CLOCK_MONOTONIC)
+    time.sleep(0.05)
+    return start
+
+
+def test_a_clusters_higher_priority_starts_ahead_of_queued_tasks():
+    """What the campaign's rests rely on: the pool hands ``priority`` to the scheduler."""
+    from ftcsim.harness.campaign.pools import DaskPool
+
+    pool = DaskPool(local_workers=1)  # one thread: every task but the first waits its turn
+    try:
+        # one task group (the key's prefix), as a campaign's batches: queued at the scheduler in
+        # order of priority, then of submission (a group of its own would skip the queue)
+        queued = [pool.submit(_started_at, i, key=f"started-{i}") for i in range(6)]
+        ahead = pool.submit(_started_at, 9, key="started-9", priority=1)
+        starts = [f.result() for f in queued]
+        start = ahead.result()
+    finally:
+        pool.close()
+    # the scheduler may have handed the worker a task or two before the later submission came;
+    # the one submitted last with priority still starts before the queue's last three
+    assert start < min(starts[3:])
+
+
 def test_the_settings_stay_with_the_local_cluster():
     """The submitting process's own dask configuration is left as it was."""
     import dask
@@ -92,17 +119,18 @@ def one_a_task(tmp_path_factory):
 
 
 @pytest.mark.parametrize(
-    ("budget_s", "sizes", "tasks"),
+    ("budget_s", "sizes", "tasks", "ahead"),
     [
-        (1e9, [4, 2], [4, 2]),  # each batch flown whole
-        (0.0, [4, 2], [4, 2, 1, 1, 1, 1]),  # one run each: the rest again, one a task
-        (0.0, [6], [6, 1, 1, 1, 1, 1]),
+        (1e9, [4, 2], [4, 2], []),  # each batch flown whole
+        (0.0, [4, 2], [4, 2, 1, 1, 1, 1], [2, 3, 4, 5]),  # one run each: the rest again, one a task
+        (0.0, [6], [6, 1, 1, 1, 1, 1], [1, 2, 3, 4, 5]),
     ],
 )
 def test_batched_runs_store_each_record_once_as_flown_one_a_task(
-    one_a_task, tmp_path, budget_s, sizes, tasks
+    one_a_task, tmp_path, budget_s, sizes, tasks, ahead
 ):
-    """A batch whose budget runs out gives back the rest, batched by what fitted; same records."""
+    """A batch whose budget runs out gives back the rest, batched by what fitted, ahead of the
+    queued batches (else the campaign ends on one worker's batch); the records are the same."""
     from ftcsim.harness.campaign.execute import manifest_of, run_campaign
     from ftcsim.harness.campaign.pools import PoolHandle
     from ftcsim.harness.campaign.store import CampaignStore
@@ -114,4 +142,5 @@ def test_batched_runs_store_each_record_once_as_flown_one_a_task(
     outcome = run_campaign(lc, store, PoolHandle(lambda: pool), progress=False)
     assert outcome.ran == 6 and not outcome.lost
     assert pool.tasks == tasks
+    assert [i for i, p in enumerate(pool.priorities) if p > 0] == ahead
     assert _records(tmp_path / "batched") == reference

@@ -160,6 +160,14 @@ def manifest_of(lc: LoadedCampaign, campaign_file: Path) -> dict:
     }
 
 
+#: The rest of a batch whose budget ran out goes ahead of the batches still queued: at the back
+#: of the queue it would follow the guided schedule's single runs, and the campaign would end on
+#: one worker flying a batch while the others idle. Measured (the benchmark's campaign of 96 runs
+#: of ~0.19 s, 2 Dask workers, 4 rounds each): the cores' share spent in runs 0.923-0.928 at the
+#: back, 0.921-0.939 ahead (local processes: 0.95-0.96).
+REST_PRIORITY = 1
+
+
 class CampaignInterruptedError(Exception):
     """Ctrl-C (or SIGTERM): the pool was stopped; the records stored so far are kept."""
 
@@ -245,10 +253,11 @@ def run_campaign(
     try:
         futures: dict[Any, list[RunSpec]] = {}  # future -> the runs of its batch
 
-        def submit(batch: list[RunSpec]) -> None:
+        def submit(batch: list[RunSpec], priority: int = 0) -> None:
             tasks = [task_for(lc, spec) for spec in batch]
             key = f"{lc.digest[:8]}-{batch[0].id}"
-            futures[pool.submit(run_records, tasks, pool.batch_budget_s, key=key)] = batch
+            budget = pool.batch_budget_s
+            futures[pool.submit(run_records, tasks, budget, key=key, priority=priority)] = batch
 
         start = 0
         for size in pool.batch_sizes(len(missing)):
@@ -272,7 +281,7 @@ def run_campaign(
                 records = result
                 rest = batch[len(records) :]  # the batch's budget ran out before these
                 for i in range(0, len(rest), len(records)):  # batches of what fitted the budget
-                    submit(rest[i : i + len(records)])
+                    submit(rest[i : i + len(records)], priority=REST_PRIORITY)
                 for record in records:
                     store.write(record)
                     outcome.ran += 1

@@ -36,8 +36,10 @@ class Pool(Protocol):
         """The sizes of the batches in which a campaign first submits ``n`` runs."""
         ...
 
-    def submit(self, fn: Callable[..., Any], *args: Any, key: str | None = None) -> Any:
-        """Start ``fn(*args)``; return a future."""
+    def submit(
+        self, fn: Callable[..., Any], *args: Any, key: str | None = None, priority: int = 0
+    ) -> Any:
+        """Start ``fn(*args)``; return a future (higher ``priority``: ahead of queued work)."""
         ...
 
     def as_completed(self, futures: Iterable[Any]) -> Iterator[Any]:
@@ -77,8 +79,10 @@ class LocalPool:
         """One run a task."""
         return [1] * n
 
-    def submit(self, fn: Callable[..., Any], *args: Any, key: str | None = None) -> cf.Future:
-        """Start ``fn(*args)`` in a worker process."""
+    def submit(
+        self, fn: Callable[..., Any], *args: Any, key: str | None = None, priority: int = 0
+    ) -> cf.Future:
+        """Start ``fn(*args)`` in a worker process (first come, first served: no ``priority``)."""
         return self._ex.submit(_call, fn, args)
 
     def as_completed(self, futures: Iterable[cf.Future]) -> Iterator[cf.Future]:
@@ -119,13 +123,17 @@ LOCAL_CLUSTER_CONFIG: dict[str, Any] = {
 }
 
 
-#: A Dask task's round trip costs the submitting process about 9 ms of CPU on the 2-core VM
-#: (scheduler, client and comms; measured beside runs of 0.1-0.2 s, see the README): a
-#: campaign hands a cluster up to MAX_BATCH runs a task, each batch flown until BATCH_BUDGET_S of
-#: wall time is spent. Longer runs go one a task; an interrupt loses at most about a budget's
-#: worth of finished runs per worker.
-MAX_BATCH = 8
-BATCH_BUDGET_S = 1.0
+#: A Dask task's round trip costs the submitting process about 5 ms of CPU and the worker's event
+#: loop another 2-3 ms on the 2-core VM (scheduler, client and comms; measured beside tasks of
+#: 0.2 s), where they compete with the runs for the cores: a campaign hands a cluster up to
+#: MAX_BATCH runs a task, each batch flown until BATCH_BUDGET_S of wall time is spent. Measured
+#: (``benchmarks/campaign.py``'s campaign of 96 runs of ~0.19 s, 2 workers, eight alternating
+#: rounds in one invocation, rests ahead): the cores' share spent in runs 0.909-0.939 with 8 runs
+#: and 1 s, 0.928-0.951 with 16 and 2.5 s, local processes 0.946-0.960 (a ratio of 1.032 and
+#: 1.014 to local, medians). Longer runs go one a task; an interrupt loses at most about a
+#: budget's worth of finished runs per worker.
+MAX_BATCH = 16
+BATCH_BUDGET_S = 2.5
 
 
 class DaskPool:
@@ -179,9 +187,11 @@ class DaskPool:
             left -= size
         return sizes
 
-    def submit(self, fn: Callable[..., Any], *args: Any, key: str | None = None) -> Any:
+    def submit(
+        self, fn: Callable[..., Any], *args: Any, key: str | None = None, priority: int = 0
+    ) -> Any:
         """Start ``fn(*args)`` on the cluster (``key`` names the task on the dashboard)."""
-        return self._client.submit(fn, *args, key=key, pure=False)
+        return self._client.submit(fn, *args, key=key, pure=False, priority=priority)
 
     def as_completed(self, futures: Iterable[Any]) -> Iterator[Any]:
         """Yield ``futures`` as they finish."""
