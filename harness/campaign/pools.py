@@ -123,15 +123,15 @@ LOCAL_CLUSTER_CONFIG: dict[str, Any] = {
 }
 
 
-#: A Dask task's round trip costs the submitting process about 5 ms of CPU and the worker's event
-#: loop another 2-3 ms on the 2-core VM (scheduler, client and comms; measured beside tasks of
-#: 0.2 s), where they compete with the runs for the cores: a campaign hands a cluster up to
-#: MAX_BATCH runs a task, each batch flown until BATCH_BUDGET_S of wall time is spent. Measured
-#: (``benchmarks/campaign.py``'s campaign of 96 runs of ~0.19 s, 2 workers, eight alternating
-#: rounds in one invocation, rests ahead): the cores' share spent in runs 0.909-0.939 with 8 runs
-#: and 1 s, 0.928-0.951 with 16 and 2.5 s, local processes 0.946-0.960 (a ratio of 1.032 and
-#: 1.014 to local, medians). Longer runs go one a task; an interrupt loses at most about a
-#: budget's worth of finished runs per worker.
+#: A Dask task's round trip costs the submitting process about 4 ms of CPU and the worker's event
+#: loop another 3-4 ms on the 2-core VM (scheduler, client and comms; 40 tasks of 0.2 s on two
+#: workers, beyond the idle cluster's 12 and 4-5 ms a second), where they take the cores from
+#: the runs: a campaign hands a cluster up to MAX_BATCH runs a task, each batch flown until
+#: BATCH_BUDGET_S of wall time is spent. Measured (``benchmarks/campaign.py``'s campaign of 96
+#: runs of ~0.19 s, 2 workers, eight alternating rounds in one invocation, rests ahead): the
+#: cores' share spent in runs 0.909-0.939 with 8 runs and 1 s, 0.928-0.951 with 16 and 2.5 s,
+#: local processes 0.946-0.960 (a ratio of 1.032 and 1.014 to local, medians). Longer runs go
+#: one a task; an interrupt loses at most about a budget's worth of finished runs per worker.
 MAX_BATCH = 16
 BATCH_BUDGET_S = 2.5
 
