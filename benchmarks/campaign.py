@@ -32,7 +32,12 @@ campaign:
 - ``speedup_fraction_of_ceiling = speedup_2_workers / ceiling_2_workers`` (local processes) and
   ``dask_speedup_fraction_of_ceiling = (local_1_s / dask_2_s) / ceiling_2_workers`` (Dask):
   how much of what the machine allows the campaign obtains;
-- ``cpu_dask_over_local = cpu_dask_2_s / cpu_local_2_s``: Dask's own overhead on that task.
+- ``cpu_dask_over_local = cpu_dask_2_s / cpu_local_2_s``: Dask's own overhead on that task;
+- ``cpu_run_share_*``: the pure-CPU task's share of the pool's cores (as ``run_share_*``), and
+  ``run_share_fraction_of_ceiling = run_share_local_2 / cpu_run_share_local_2`` (median of each
+  round's; target ≥ 0.95, issue 18), ``dask_run_share_fraction_of_ceiling`` the same for the
+  LocalCluster's campaign against the local ceiling: the fractions of the ceiling again, with
+  the machine's speed left out.
 
 After each round's campaign and task, the first 8 runs are flown once more on each pool, each
 timed inside its worker (``run_in_*_ms``, ``run_cpu_in_*_ms``: medians over all rounds of the
@@ -213,23 +218,28 @@ class _Pool:
         t0 = time.perf_counter()
         outcome = run_campaign(lc, store, self.handle, progress=False)
         wall = time.perf_counter() - t0
-        cpu_1 = _thread_cpu_s(self.pids)
+        share = self._share(cpu_0, _thread_cpu_s(self.pids), wall)
         assert outcome.ran == len(lc.runs) and not outcome.lost
-        share = None
-        if cpu_0 and cpu_1:
-            busiest = {}  # pid -> CPU of its busiest thread over the campaign
-            for (pid, tid), c in cpu_1.items():
-                busiest[pid] = max(busiest.get(pid, 0.0), c - cpu_0.get((pid, tid), 0.0))
-            share = sum(busiest.values()) / (self.pool.workers * wall)
         return wall, {p.name: p.read_bytes() for p in sorted(store.records.glob("*.json"))}, share
 
-    def cpu(self, units: int, items: int) -> tuple[float, list[float]]:
-        """The pure-CPU task's wall time (submitted as the campaign submits), and its results."""
+    def cpu(self, units: int, items: int) -> tuple[float, list[float], float | None]:
+        """The pure-CPU task's wall time (one item a task), its results, and its run share."""
+        cpu_0 = _thread_cpu_s(self.pids)
         t0 = time.perf_counter()
         futures = {self.pool.submit(_cpu_item, units, i, key=f"cpu-{i}"): i for i in range(items)}
         results = {futures[f]: f.result() for f in self.pool.as_completed(futures)}
         wall = time.perf_counter() - t0
-        return wall, [results[i] for i in range(items)]
+        share = self._share(cpu_0, _thread_cpu_s(self.pids), wall)
+        return wall, [results[i] for i in range(items)], share
+
+    def _share(self, cpu_0: dict, cpu_1: dict, wall: float) -> float | None:
+        """Σ over workers of their busiest thread's CPU between the readings / (workers × wall)."""
+        if not (cpu_0 and cpu_1):
+            return None
+        busiest = {}  # pid -> CPU of its busiest thread between the readings
+        for (pid, tid), c in cpu_1.items():
+            busiest[pid] = max(busiest.get(pid, 0.0), c - cpu_0.get((pid, tid), 0.0))
+        return sum(busiest.values()) / (self.pool.workers * wall)
 
     def run_times(self, tasks: list[dict]) -> list[tuple[float, float]]:
         """Each task's (wall, thread CPU) inside a worker, submitted as the campaign submits."""
@@ -343,6 +353,7 @@ def main() -> None:
     wall = {n: [] for n in names}
     share = {n: [] for n in names}  # the part of the pool's cores spent flying runs
     cpu = {n: [] for n in names}
+    cpu_share = {n: [] for n in names}  # the same for the pure-CPU task
     inside = {n: [] for n in names}  # (wall, thread CPU) of probe runs timed inside the workers
     loads = []  # the 1-min load average after each round
     records, results, plants = [], [], {}  # records and results: one per pool and round
@@ -371,8 +382,9 @@ def main() -> None:
                     share[name].append(sh)
                     records.append(rec)
                 for name in order:
-                    c, res = pools[name].cpu(units, items)
+                    c, res, sh = pools[name].cpu(units, items)
                     cpu[name].append(c)
+                    cpu_share[name].append(sh)
                     results.append(res)
                 for name in order:
                     inside[name].extend(pools[name].run_times(probe))
@@ -405,6 +417,13 @@ def main() -> None:
         ),
         **{f"run_share_{n}": _median_or_none(share[n]) for n in names},
         "dask_over_local_run_share": _median_or_none(_share_ratios(share)),
+        **{f"cpu_run_share_{n}": _median_or_none(cpu_share[n]) for n in names},
+        "run_share_fraction_of_ceiling": _median_or_none(
+            _over(share["local_2"], cpu_share["local_2"])
+        ),
+        "dask_run_share_fraction_of_ceiling": _median_or_none(
+            _over(share["dask_2"], cpu_share["local_2"])
+        ),
         "runs_per_s": items / best["local_2"],
         "cpu_item_s": wall["local_1"][0] / items,
         "cpu_units": units,
@@ -430,6 +449,8 @@ def main() -> None:
             "cpu_s": cpu,
             **_round_ratios(wall, cpu),
             "dask_over_local_run_share": _share_ratios(share),
+            "cpu_run_share": cpu_share,
+            "run_share_fraction_of_ceiling": _over(share["local_2"], cpu_share["local_2"]),
             "load_1min": loads,
         },
         "startup_local_1_s": pools["local_1"].startup_s,
@@ -463,8 +484,12 @@ def _round_ratios(wall: dict, cpu: dict) -> dict:
 
 def _share_ratios(share: dict) -> list[float | None]:
     """Each round's run share of local_2 over dask_2's (None where it was not readable)."""
-    pairs = zip(share["local_2"], share["dask_2"], strict=True)
-    return [lo / d if lo and d else None for lo, d in pairs]
+    return _over(share["local_2"], share["dask_2"])
+
+
+def _over(a: list, b: list) -> list[float | None]:
+    """Round by round ``a / b`` (None where either was not readable)."""
+    return [x / y if x and y else None for x, y in zip(a, b, strict=True)]
 
 
 def _median_or_none(values: list) -> float | None:
@@ -502,6 +527,11 @@ def _show(out: dict) -> None:
               f"{out['run_share_dask_2']:.3f} (medians); dask_over_local_run_share = "
               f"{out['dask_over_local_run_share']:.3f}  (target <= 1.05; per round "
               f"{', '.join(f'{x:.3f}' for x in rounds['dask_over_local_run_share'] if x)})"
+              )  # fmt: skip
+    if out["run_share_fraction_of_ceiling"] is not None:
+        print(f"  pure-CPU task's run share on 2 local processes {out['cpu_run_share_local_2']:.3f}"
+              f": run_share_fraction_of_ceiling = {out['run_share_fraction_of_ceiling']:.3f} "
+              f"(target >= 0.95), Dask {out['dask_run_share_fraction_of_ceiling']:.3f}"
               )  # fmt: skip
     print(f"  cpu_dask_over_local = {out['cpu_dask_over_local']:.3f}")
     print(f"  a run inside a worker (median of {len(out['rounds']['wall_s']['local_1']) * 8}): "

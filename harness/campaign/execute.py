@@ -160,11 +160,12 @@ def manifest_of(lc: LoadedCampaign, campaign_file: Path) -> dict:
     }
 
 
-#: The rest of a batch whose budget ran out goes ahead of the batches still queued: at the back
-#: of the queue it would follow the guided schedule's single runs, and the campaign would end on
-#: one worker flying a batch while the others idle. Measured (the benchmark's campaign of 96 runs
-#: of ~0.19 s, 2 Dask workers, 4 rounds each): the cores' share spent in runs 0.923-0.928 at the
-#: back, 0.921-0.939 ahead (local processes: 0.95-0.96).
+#: The rest of a batch whose budget ran out goes ahead of the batches still queued (the tasks'
+#: keys share the campaign's digest, one task group, which the scheduler queues by priority, then
+#: first come, first served): at the back it would follow the guided schedule's single runs, and
+#: the campaign would end on batches again. Measured (the benchmark's campaign of 96 runs of
+#: ~0.19 s, 2 Dask workers, batches of 8 and 1 s, 4 rounds each): the cores' share spent in runs
+#: 0.923-0.928 at the back, 0.921-0.939 ahead; over local processes' 1.035 and 1.021 (medians).
 REST_PRIORITY = 1
 
 
