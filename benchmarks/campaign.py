@@ -355,7 +355,7 @@ def main() -> None:
     cpu = {n: [] for n in names}
     cpu_share = {n: [] for n in names}  # the same for the pure-CPU task
     inside = {n: [] for n in names}  # (wall, thread CPU) of probe runs timed inside the workers
-    loads = []  # the 1-min load average after each round
+    loads, orders = [], []  # the 1-min load average after each round; each round's order
     records, results, plants = [], [], {}  # records and results: one per pool and round
     thousand: dict = {}
     with tempfile.TemporaryDirectory(prefix="ftcsim-bench-campaign-") as tmp:
@@ -374,6 +374,7 @@ def main() -> None:
                 # back to back, in turn forwards and backwards (ABBA: a steady drift of the
                 # machine's speed cancels over two rounds); local_2 and dask_2 always adjacent
                 order = names if r % 2 == 0 else names[::-1]
+                orders.append(list(order))
                 for name in order:
                     w, rec, sh = pools[name].campaign(lc, tmp / f"{name}-{r}", path)
                     if units is None:  # one item lasts as long as a mean run of one process
@@ -404,6 +405,7 @@ def main() -> None:
     speedup = best["local_1"] / best["local_2"]
     ceiling = best_cpu["local_1"] / best_cpu["local_2"]
     code = sorted({c for pool in pools.values() for c in pool.code})
+    ratios = _round_ratios(wall, cpu, share, cpu_share)
     out = {
         "runs": items,
         "repeat": args.repeat,
@@ -412,18 +414,10 @@ def main() -> None:
         "dask_2_s": best["dask_2"],
         "speedup_2_workers": speedup,
         "dask_over_local": best["dask_2"] / best["local_2"],
-        "dask_over_local_median": statistics.median(
-            d / lo for d, lo in zip(wall["dask_2"], wall["local_2"], strict=True)
-        ),
+        "dask_over_local_median": statistics.median(ratios["dask_over_local"]),
         **{f"run_share_{n}": _median_or_none(share[n]) for n in names},
-        "dask_over_local_run_share": _median_or_none(_share_ratios(share)),
         **{f"cpu_run_share_{n}": _median_or_none(cpu_share[n]) for n in names},
-        "run_share_fraction_of_ceiling": _median_or_none(
-            _over(share["local_2"], cpu_share["local_2"])
-        ),
-        "dask_run_share_fraction_of_ceiling": _median_or_none(
-            _over(share["dask_2"], cpu_share["local_2"])
-        ),
+        **{k: _median_or_none(ratios[k]) for k in _SHARE_RATIOS},
         "runs_per_s": items / best["local_2"],
         "cpu_item_s": wall["local_1"][0] / items,
         "cpu_units": units,
@@ -443,14 +437,12 @@ def main() -> None:
         "jsbsim_hard_60s_s_per_1000_runs_2_workers": thousand.get("s_per_1000_runs"),
         "thousand": thousand,
         "rounds": {
-            "order": [list(names if r % 2 == 0 else names[::-1]) for r in range(args.repeat)],
+            "order": orders,
             "wall_s": wall,
             "run_share": share,
             "cpu_s": cpu,
-            **_round_ratios(wall, cpu),
-            "dask_over_local_run_share": _share_ratios(share),
             "cpu_run_share": cpu_share,
-            "run_share_fraction_of_ceiling": _over(share["local_2"], cpu_share["local_2"]),
+            **ratios,
             "load_1min": loads,
         },
         "startup_local_1_s": pools["local_1"].startup_s,
@@ -469,22 +461,27 @@ def main() -> None:
         sys.exit(1)
 
 
-def _round_ratios(wall: dict, cpu: dict) -> dict:
+#: The run-share ratios of :func:`_round_ratios`, reported as medians over the rounds.
+_SHARE_RATIOS = (
+    "dask_over_local_run_share",
+    "run_share_fraction_of_ceiling",
+    "dask_run_share_fraction_of_ceiling",
+)
+
+
+def _round_ratios(wall: dict, cpu: dict, share: dict, cpu_share: dict) -> dict:
     """Each round's own ratios (the load may differ between rounds)."""
-    rounds = range(len(wall["local_1"]))
-    speedup = [wall["local_1"][r] / wall["local_2"][r] for r in rounds]
-    ceiling = [cpu["local_1"][r] / cpu["local_2"][r] for r in rounds]
+    speedup = _over(wall["local_1"], wall["local_2"])
+    ceiling = _over(cpu["local_1"], cpu["local_2"])
     return {
         "speedup_2_workers": speedup,
         "ceiling_2_workers": ceiling,
-        "speedup_fraction_of_ceiling": [s / c for s, c in zip(speedup, ceiling, strict=True)],
-        "dask_over_local": [wall["dask_2"][r] / wall["local_2"][r] for r in rounds],
+        "speedup_fraction_of_ceiling": _over(speedup, ceiling),
+        "dask_over_local": _over(wall["dask_2"], wall["local_2"]),
+        "dask_over_local_run_share": _over(share["local_2"], share["dask_2"]),
+        "run_share_fraction_of_ceiling": _over(share["local_2"], cpu_share["local_2"]),
+        "dask_run_share_fraction_of_ceiling": _over(share["dask_2"], cpu_share["local_2"]),
     }
-
-
-def _share_ratios(share: dict) -> list[float | None]:
-    """Each round's run share of local_2 over dask_2's (None where it was not readable)."""
-    return _over(share["local_2"], share["dask_2"])
 
 
 def _over(a: list, b: list) -> list[float | None]:

@@ -269,7 +269,7 @@ def run_campaign(
             for fut in pool.as_completed(list(futures)):
                 batch = futures.pop(fut)
                 try:
-                    result = fut.result()
+                    records = fut.result()
                 except Exception as exc:  # the worker, not the run: nothing stored, rerun retries
                     outcome.lost.extend((s.id, f"{type(exc).__name__}: {exc}") for s in batch)
                     if _pool_broken(exc):
@@ -279,7 +279,6 @@ def run_campaign(
                         broken = True
                         break
                     continue
-                records = result
                 rest = batch[len(records) :]  # the batch's budget ran out before these
                 for i in range(0, len(rest), len(records)):  # batches of what fitted the budget
                     submit(rest[i : i + len(records)], priority=REST_PRIORITY)
